@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(blindnav VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the SLAM and renderer hot paths are useless unoptimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+set(BLINDNAV_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan) or thread (TSan)")
+option(BLINDNAV_BUILD_TESTS "Build the tests" ON)
+option(BLINDNAV_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Werror -Wno-deprecated-enum-enum-conversion)
+if(BLINDNAV_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(BLINDNAV_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT BLINDNAV_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "BLINDNAV_SANITIZE must be empty, address or thread")
+endif()
+
+# Every third-party dependency is a Debian package (see `make deps`).
+include(cmake/OpenCVModules.cmake)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(BLINDNAV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,54 @@
+# The front door. `make demo` and `make test` are all a new machine needs (see README.md).
+SHELL := /bin/bash
+BUILD ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+
+# The exact Debian packages the project builds and tests with.
+DEBIAN_PACKAGES := build-essential cmake pkg-config clang-14 libclang-rt-14-dev clang-format \
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
+  libopencv-features2d-dev libopencv-calib3d-dev libopencv-dnn-dev \
+  libeigen3-dev libceres-dev nlohmann-json3-dev libcli11-dev libspdlog-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev
+
+.PHONY: all build deps test bench asan tsan format clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed$$' || echo $$p; done); \
+	if [ -z "$$missing" ]; then echo "deps: all $(words $(DEBIAN_PACKAGES)) Debian packages present"; exit 0; fi; \
+	echo "deps: missing: $$missing"; \
+	if [ "$$(id -u)" != 0 ]; then echo "deps: run 'make deps' as root (or: sudo apt-get install $$missing)"; exit 1; fi; \
+	export DEBIAN_FRONTEND=noninteractive; \
+	apt-get update -q && apt-get install -y -q --no-install-recommends $$missing
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: deps
+	$(MAKE) build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+bench: deps
+	$(MAKE) build
+	tests/bench/run_benchmarks.sh $(BUILD)
+
+asan: deps
+	$(MAKE) build BUILD=build-asan CMAKE_FLAGS="-DBLINDNAV_SANITIZE=address -DBLINDNAV_BUILD_BENCH=OFF"
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	    ctest --output-on-failure -j $(JOBS) --timeout 1800
+
+tsan: deps
+	$(MAKE) build BUILD=build-tsan CMAKE_FLAGS="-DBLINDNAV_SANITIZE=thread -DBLINDNAV_BUILD_BENCH=OFF"
+	cd build-tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) --timeout 1800
+
+format:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf build build-asan build-tsan

@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# Where the read-only real data lives (../shared beside the project); tests skip with a message
+# when it is absent. BLINDNAV_SHARED in the environment overrides it.
+set(BLINDNAV_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared real data for tests")
+
+add_library(blindnav_test_support STATIC support/test_support.cpp)
+target_link_libraries(blindnav_test_support PUBLIC GTest::gtest opencv_core)
+target_compile_definitions(blindnav_test_support PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}")
+
+# blindnav_test(NAME LABEL SOURCES... LIBS ...)
+function(blindnav_test name label)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE blindnav_test_support GTest::gtest_main ${T_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(integration)
+if(BLINDNAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_ring_buffer bench_ring_buffer.cpp)
+target_link_libraries(bench_ring_buffer PRIVATE blindnav_common benchmark::benchmark)

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Runs every benchmark and prints one JSON object per benchmark program (Google Benchmark's JSON).
+# Figures are medians of repeated runs: the machine is shared and noisy.
+set -euo pipefail
+build=${1:-build}
+for exe in "$build"/tests/bench/bench_*; do
+  [ -x "$exe" ] || continue
+  echo "== $(basename "$exe")" >&2
+  "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_format=json \
+    | python3 -c 'import json,sys; d=json.load(sys.stdin); print(json.dumps({"program": sys.argv[1], "results": [{k: b[k] for k in ("name","real_time","cpu_time","time_unit") if k in b} for b in d["benchmarks"] if b.get("aggregate_name") == "median"]}))' "$(basename "$exe")"
+done

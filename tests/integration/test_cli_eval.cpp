@@ -1,0 +1,75 @@
+// `blindnav eval` run as a user runs it, on the shared KITTI ground truth.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/common/sim3.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace blindnav {
+namespace {
+
+const std::string kExe = BLINDNAV_EXE;
+
+class CliEval : public ::testing::Test {
+protected:
+    void SetUp() override {
+        gt_ = test::shared_path("data/kitti07_first160/groundtruth_tum.txt");
+        if (gt_.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+    }
+    std::filesystem::path gt_;
+    test::TempDir dir_;
+};
+
+TEST_F(CliEval, AteOfATransformedCopyReportsTheSim3) {
+    io::Trajectory est = io::read_trajectory(gt_.string());
+    Sim3 s;
+    s.scale = 0.125;
+    s.rotation = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -1, 0.5).normalized()).toRotationMatrix();
+    s.translation = Eigen::Vector3d(10, -3, 2);
+    for (auto& p : est) p.camera_to_world = s.apply(p.camera_to_world);
+    io::write_tum(dir_.file("est.txt"), est);
+
+    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("est.txt") +
+                                     " --plot " + dir_.file("top.png"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(test::last_line(r.out));
+    EXPECT_LT(j.at("rmse").get<double>(), 1e-6);
+    EXPECT_NEAR(j.at("scale").get<double>(), 8.0, 1e-6);  // est -> gt undoes the 1/8
+    EXPECT_EQ(j.at("matched").get<int>(), 160);
+    EXPECT_EQ(j.at("gt").get<int>(), 160);
+    EXPECT_EQ(j.at("est").get<int>(), 160);
+    for (const char* key : {"mean", "median", "max"}) EXPECT_TRUE(j.contains(key)) << key;
+    const cv::Mat png = cv::imread(dir_.file("top.png"));
+    EXPECT_EQ(png.cols, 800);
+    EXPECT_EQ(png.rows, 800);
+}
+
+TEST_F(CliEval, KittiFormatAgainstItselfIsZero) {
+    const auto poses = gt_.parent_path() / "poses.txt";
+    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + poses.string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(test::last_line(r.out));
+    EXPECT_LT(j.at("rmse").get<double>(), 1e-5);  // the TUM copy was printed with 6-7 digits
+    EXPECT_NEAR(j.at("scale").get<double>(), 1.0, 1e-6);
+}
+
+TEST_F(CliEval, RpeAgainstItselfIsZero) {
+    const auto r = test::run_command(kExe + " eval rpe --gt " + gt_.string() + " --est " + gt_.string() +
+                                     " --delta 10 --delta-unit m");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(test::last_line(r.out));
+    EXPECT_LT(j.at("rmse").get<double>(), 1e-9);
+    EXPECT_GT(j.at("pairs").get<int>(), 100);
+}
+
+TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
+    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("none.txt"), true);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.out.find("none.txt"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace blindnav

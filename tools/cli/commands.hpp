@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand registers its options on the shared CLI11 app and runs when chosen.
+// CLI11 (Debian's libcli11-dev): subcommands, typed options and --help without hand-written parsing.
+
+#include <CLI/CLI.hpp>
+
+namespace blindnav::cli {
+
+void add_eval_command(CLI::App& app);
+
+}  // namespace blindnav::cli
