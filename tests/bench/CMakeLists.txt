@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_ring_buffer bench_ring_buffer.cpp)
 target_link_libraries(bench_ring_buffer PRIVATE blindnav_common benchmark::benchmark)
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE blindnav_sim benchmark::benchmark)
+target_compile_definitions(bench_sim PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}")

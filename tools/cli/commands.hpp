@@ -7,5 +7,6 @@
 namespace blindnav::cli {
 
 void add_eval_command(CLI::App& app);
+void add_sim_command(CLI::App& app);
 
 }  // namespace blindnav::cli

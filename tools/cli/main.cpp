@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
     CLI::App app{"blindnav: offline tools of the blindnav navigation aid"};
     app.require_subcommand(1);
     blindnav::cli::add_eval_command(app);
+    blindnav::cli::add_sim_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,117 @@
+#include "core/sim/walker.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/core.hpp>
+
+#include "core/geometry/ground_plane.hpp"
+
+namespace blindnav::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double smoothstep(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+}
+
+// Ground position and eye height at time t (before head rotation).
+struct BodyState {
+    Eigen::Vector2d ground;
+    double s;
+    double lateral;
+};
+
+BodyState body_at(const WalkPlan& plan, double t) {
+    const double s = std::min(plan.style.speed * t, plan.centre.length());
+    const double lat = lateral_offset(plan, s);
+    const Eigen::Vector2d dir = plan.centre.direction_at(s);
+    Eigen::Vector2d g = plan.centre.point_at(s) + lat * geometry::right_of(dir);
+    // Along-track start offset fades with the sideways one.
+    const double fade = 1.0 - smoothstep(s / 2.0);
+    g += fade * plan.start_offset.y() * dir;
+    return {g, s, lat};
+}
+
+Eigen::Isometry3d pose_at(const WalkPlan& plan, double t) {
+    const HeadStyle& st = plan.style;
+    const BodyState b = body_at(plan, t);
+    // Heading: towards where the body will be 0.6 s later (smooth turns), plus sway.
+    const BodyState ahead = body_at(plan, t + 0.6);
+    Eigen::Vector2d heading = ahead.ground - b.ground;
+    if (heading.norm() < 1e-6) heading = plan.centre.direction_at(b.s);
+    heading.normalize();
+    const double w = 2 * std::numbers::pi * st.step_rate;
+    const double yaw = st.yaw_sway_deg * kDeg * std::sin(0.5 * w * t + st.phase);
+    const double pitch = st.pitch_deg * kDeg + st.pitch_sway_deg * kDeg * std::sin(w * t + 0.7 + st.phase);
+    const double roll = st.roll_sway_deg * kDeg * std::sin(0.5 * w * t + 1.3 + st.phase);
+    const Eigen::Vector2d side = geometry::right_of(heading);
+    const Eigen::Vector2d g = b.ground + st.sway * std::sin(0.5 * w * t + st.phase) * side;
+    const double height = plan.eye_height + st.bob * std::sin(w * t + st.phase);
+
+    // Camera axes: look along the heading, then yaw (about world up), pitch and roll (camera axes).
+    const Eigen::Matrix3d base = geometry::look_rotation(geometry::from_ground(heading, 0.0));
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitY()).toRotationMatrix() * base *
+                              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                              Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = r;
+    pose.translation() = geometry::from_ground(g, height);
+    return pose;
+}
+
+}  // namespace
+
+HeadStyle HeadStyle::random(std::uint64_t seed) {
+    cv::RNG rng(seed * 2654435761ULL + 11);
+    HeadStyle h;
+    h.speed = rng.uniform(1.0, 1.3);
+    h.step_rate = rng.uniform(1.7, 2.1);
+    h.bob = rng.uniform(0.015, 0.025);
+    h.sway = rng.uniform(0.01, 0.02);
+    h.yaw_sway_deg = rng.uniform(1.0, 3.0);
+    h.pitch_deg = rng.uniform(-12.0, -5.0);
+    h.pitch_sway_deg = rng.uniform(0.5, 1.5);
+    h.roll_sway_deg = rng.uniform(0.5, 1.5);
+    h.phase = rng.uniform(0.0, 2 * std::numbers::pi);
+    return h;
+}
+
+double lateral_offset(const WalkPlan& plan, double s) {
+    double lat = (1.0 - smoothstep(s / 2.0)) * plan.start_offset.x();
+    for (const Excursion& e : plan.excursions) {
+        const double length = e.duration * plan.style.speed;
+        const double ramp = std::min(0.35 * length, 0.8 * plan.style.speed);  // ~0.8 s out, 0.8 s back
+        const double u = s - e.start_s;
+        if (u <= 0 || u >= length) continue;
+        lat += e.offset * smoothstep(u / ramp) * smoothstep((length - u) / ramp);
+    }
+    return lat;
+}
+
+std::vector<WalkSample> walk(const WalkPlan& plan) {
+    std::vector<WalkSample> out;
+    const double duration = plan.centre.length() / plan.style.speed;
+    const double dt = 1.0 / plan.fps;
+    for (int i = 0;; ++i) {
+        const double t = i * dt;
+        if (t > duration + 1e-9) break;
+        WalkSample w;
+        w.t = t;
+        const BodyState b = body_at(plan, t);
+        w.s = b.s;
+        w.lateral = b.lateral;
+        w.camera_to_world = pose_at(plan, t);
+        // Angular velocity from a central difference of the rotation (for motion blur).
+        const double h = 0.004;
+        const Eigen::Matrix3d r0 = pose_at(plan, t - h).linear(), r1 = pose_at(plan, t + h).linear();
+        const Eigen::AngleAxisd delta(r0.transpose() * r1);
+        w.angular_velocity = delta.axis() * delta.angle() / (2 * h);
+        out.push_back(w);
+    }
+    return out;
+}
+
+}  // namespace blindnav::sim

@@ -1,0 +1,54 @@
+#pragma once
+// A person walking a route with a camera on their glasses: speed 1.0-1.3 m/s, head bob at the
+// step rate, sway, a slightly lowered gaze and smooth turns. The record pass follows the centre
+// line; the navigate pass starts a little off, steps aside now and then and comes back.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/geometry/polyline.hpp"
+#include "core/sim/scene_spec.hpp"
+
+namespace blindnav::sim {
+
+struct HeadStyle {
+    double speed = 1.15;          // m/s
+    double step_rate = 1.9;       // steps per second
+    double bob = 0.02;            // m, vertical, at the step rate
+    double sway = 0.015;          // m, sideways, at half the step rate
+    double yaw_sway_deg = 2.0;    // at half the step rate
+    double pitch_deg = -8.0;      // gaze below the horizon
+    double pitch_sway_deg = 1.0;
+    double roll_sway_deg = 1.0;
+    double phase = 0;             // radians
+
+    static HeadStyle random(std::uint64_t seed);
+};
+
+struct WalkSample {
+    double t = 0;                  // seconds from the start
+    double s = 0;                  // arc length travelled along the centre path
+    double lateral = 0;            // commanded offset from the centre path (> 0 right)
+    Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // camera frame, rad/s
+};
+
+struct WalkPlan {
+    geometry::Polyline2d centre;       // the rounded centre path
+    HeadStyle style;
+    double eye_height = 1.6;
+    double fps = 30;
+    std::vector<Excursion> excursions;
+    Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();  // fades out over the first metres
+};
+
+// Camera poses at 1/fps from the start until the end of the path.
+std::vector<WalkSample> walk(const WalkPlan& plan);
+
+// Lateral offset commanded at arc length s (excursions plus the fading start offset).
+double lateral_offset(const WalkPlan& plan, double s);
+
+}  // namespace blindnav::sim

@@ -1,0 +1,116 @@
+// `blindnav sim`: renders the record and navigate passes of a synthetic route with exact ground truth.
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/common/error.hpp"
+#include "core/sim/route.hpp"
+#include "core/sim/sequence_writer.hpp"
+#include "core/sim/simulation.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/cli/progress.hpp"
+
+namespace blindnav::cli {
+namespace {
+
+struct SimArgs {
+    std::string route = "straight", scene, textures, out, pass = "both";
+    std::uint64_t seed = 1;
+    bool outdoor = false, no_photos = false, labels_only = false;
+    double k1 = 0, k2 = 0, fps = 30;
+};
+
+std::filesystem::path executable_dir() {
+    std::error_code ec;
+    return std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+}
+
+// --textures, else $BLINDNAV_PHOTOS, else ../shared/photos from here or from the source tree.
+std::string find_photos(const SimArgs& a) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (a.no_photos) return "";
+    if (!a.textures.empty()) {
+        if (!fs::is_directory(a.textures, ec)) throw Error(a.textures + ": --textures is not a folder");
+        return a.textures;
+    }
+    if (const char* env = std::getenv("BLINDNAV_PHOTOS"); env != nullptr && fs::is_directory(env, ec)) return env;
+    for (const fs::path& p : {fs::path("../shared/photos"), executable_dir() / "../../../shared/photos"}) {
+        if (fs::is_directory(p, ec)) return fs::weakly_canonical(p, ec).string();
+    }
+    return "";
+}
+
+void run(const SimArgs& a) {
+    if (a.out.empty()) throw Error("--out is required");
+    sim::SceneSpec spec;
+    if (!a.scene.empty()) {
+        spec = sim::load_scene_spec(a.scene);
+    } else {
+        spec.name = a.route + (a.outdoor ? "-outdoor" : "");
+        spec.route = sim::named_route(a.route);
+        spec.outdoor = a.outdoor;
+        spec.ceiling = !a.outdoor;
+        spec.seed = a.seed;
+    }
+    if (a.seed != 1 || a.scene.empty()) spec.seed = a.seed;
+    const std::string photo_dir = find_photos(a);
+    std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed << ", textures: "
+              << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
+    const auto start = std::chrono::steady_clock::now();
+    sim::SimCamera cam;
+    cam.fps = a.fps;
+    cam.distortion.k1 = a.k1;
+    cam.distortion.k2 = a.k2;
+    sim::Simulation simulation(spec, cam, sim::load_photos(photo_dir));
+
+    nlohmann::ordered_json summary;
+    std::size_t frames = 0;
+    for (sim::Pass pass : {sim::Pass::record, sim::Pass::navigate}) {
+        if (a.pass != "both" && a.pass != sim::to_string(pass)) continue;
+        const std::string dir = (std::filesystem::path(a.out) / sim::to_string(pass)).string();
+        Progress progress(std::string("sim ") + sim::to_string(pass));
+        sim::WriteOptions options;
+        options.images = !a.labels_only;
+        options.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
+        sim::write_pass(simulation, pass, dir, options);
+        summary[sim::to_string(pass)] = {{"dir", dir}, {"frames", simulation.frame_count(pass)}};
+        frames += simulation.frame_count(pass);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary["route_length_m"] = simulation.recorded_path().length();
+    summary["obstacles"] = simulation.obstacles().size();
+    summary["seconds"] = seconds;
+    summary["fps"] = frames / seconds;
+    std::cout << summary.dump() << std::endl;
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+    auto a = std::make_shared<SimArgs>();
+    CLI::App* cmd = app.add_subcommand("sim", "render synthetic record/navigate walks with exact ground truth");
+    cmd->add_option("--route", a->route, "straight, L, U, square or zigzag")->check(CLI::IsMember(sim::route_names()));
+    cmd->add_option("--scene", a->scene, "scene file (JSON or YAML) instead of --route");
+    cmd->add_option("--seed", a->seed, "random seed: the same seed gives the same bytes");
+    cmd->add_option("--out", a->out, "output folder (gets record/ and navigate/)")->required();
+    cmd->add_flag("--outdoor", a->outdoor, "open square with scattered walls, boxes and posts");
+    cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
+    cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
+    cmd->add_option("--pass", a->pass, "record, navigate or both")->check(CLI::IsMember({"record", "navigate", "both"}));
+    cmd->add_option("--k1", a->k1, "radial distortion k1 of the rendered camera");
+    cmd->add_option("--k2", a->k2, "radial distortion k2 of the rendered camera");
+    cmd->add_option("--fps", a->fps, "frame rate")->check(CLI::Range(1.0, 240.0));
+    cmd->add_flag("--labels-only", a->labels_only, "write ground truth and labels without images");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace blindnav::cli
