@@ -57,9 +57,76 @@ void add_marks(cv::Mat& img, double texels_per_metre, double per_square_metre, c
     }
 }
 
-// A grey photo crop pasted as a framed poster.
+// Text-like rows of short dark strokes on a light card: notices, signs, labels.
+void draw_text_block(cv::Mat& img, cv::Rect area, double tpm, cv::RNG& rng) {
+    const int line = std::max(3, static_cast<int>(tpm * drange(rng, 0.02, 0.045)));
+    const int ink = irange(rng, 10, 70);
+    for (int y = area.y + line; y + line < area.y + area.height - line / 2; y += 2 * line) {
+        for (int x = area.x + line; x < area.x + area.width - line;) {
+            const int word = irange(rng, line, 5 * line);
+            const int end = std::min(x + word, area.x + area.width - line);
+            cv::rectangle(img, {x, y}, {end, y + line - 1}, cv::Scalar(ink), -1);
+            x = end + irange(rng, line / 2 + 1, line * 2);
+        }
+    }
+}
+
+// A procedural poster: a card with shapes and text, for when no photos are available.
+cv::Mat procedural_poster(cv::Size size, double tpm, cv::RNG& rng) {
+    cv::Mat p(size, CV_8U, cv::Scalar(irange(rng, 170, 245)));
+    const int shapes = irange(rng, 3, 9);
+    for (int i = 0; i < shapes; ++i) {
+        const cv::Point c(irange(rng, 0, size.width), irange(rng, 0, size.height / 2 + 1));
+        const int r = irange(rng, std::max(3, size.width / 12), std::max(4, size.width / 4));
+        const int tone = irange(rng, 0, 200);
+        if (rng.uniform(0, 2) == 0) {
+            cv::circle(p, c, r, cv::Scalar(tone), -1, cv::LINE_AA);
+        } else {
+            const cv::Point tri[3] = {c, c + cv::Point(r, r / 2), c + cv::Point(-r / 3, r)};
+            cv::fillConvexPoly(p, tri, 3, cv::Scalar(tone), cv::LINE_AA);
+        }
+    }
+    draw_text_block(p, cv::Rect(0, size.height / 2, size.width, size.height / 2), tpm, rng);
+    return p;
+}
+
+// Doors, notice boards and switches along a wall: what corridors have, and corners with them.
+void add_fixtures(cv::Mat& img, double tpm, cv::RNG& rng) {
+    const double width_m = img.cols / tpm, height_m = img.rows / tpm;
+    // Texture row 0 is the floor (walls' v axis points up): y = floor + height.
+    auto at_height = [&](double metres) { return static_cast<int>(metres * tpm); };
+    if (height_m > 2.3) {
+        for (double x = drange(rng, 0.3, 2.5); x + 1.0 < width_m; x += drange(rng, 2.5, 5.0)) {
+            const int x0 = static_cast<int>(x * tpm), x1 = static_cast<int>((x + 0.9) * tpm);
+            const int tone = irange(rng, 40, 200);
+            cv::rectangle(img, {x0 - at_height(0.05), 0}, {x1 + at_height(0.05), at_height(2.1)}, cv::Scalar(irange(rng, 20, 90)), -1);
+            cv::rectangle(img, {x0, 0}, {x1, at_height(2.05)}, cv::Scalar(tone), -1);
+            cv::rectangle(img, {x0 + at_height(0.1), at_height(1.2)}, {x1 - at_height(0.1), at_height(1.9)},
+                          cv::Scalar(std::clamp(tone + irange(rng, -40, 40), 0, 255)), at_height(0.015));
+            const int hy = at_height(1.0);
+            cv::rectangle(img, {x1 - at_height(0.15), hy}, {x1 - at_height(0.05), hy + at_height(0.03)}, cv::Scalar(220 - tone / 2), -1);
+        }
+    }
+    for (double x = drange(rng, 0.2, 1.5); x + 0.6 < width_m; x += drange(rng, 1.0, 2.5)) {
+        const double y = drange(rng, 1.1, std::max(1.11, std::min(height_m - 0.5, 1.8)));
+        const cv::Size size(at_height(drange(rng, 0.2, 0.6)), at_height(drange(rng, 0.15, 0.45)));
+        const cv::Rect r(static_cast<int>(x * tpm), at_height(y), size.width, size.height);
+        if ((r & cv::Rect(0, 0, img.cols, img.rows)) != r || r.width < 8 || r.height < 8) continue;
+        img(r).setTo(cv::Scalar(irange(rng, 180, 250)));
+        draw_text_block(img, r, tpm, rng);
+    }
+    // Skirting board.
+    cv::rectangle(img, {0, 0}, {img.cols, at_height(0.08)}, cv::Scalar(irange(rng, 30, 120)), -1);
+}
+
+// A grey photo crop (or, without photos, a procedural card) pasted as a framed poster.
 void add_poster(cv::Mat& img, const PhotoLibrary& photos, double tpm, cv::RNG& rng) {
     if (photos.empty()) {
+        const cv::Size size(std::min(img.cols - 8, static_cast<int>(tpm * drange(rng, 0.3, 0.8))),
+                            std::min(img.rows - 8, static_cast<int>(tpm * drange(rng, 0.4, 0.9))));
+        if (size.width < 16 || size.height < 16) return;
+        const cv::Point at(irange(rng, 4, img.cols - size.width - 3), irange(rng, 4, img.rows - size.height - 3));
+        procedural_poster(size, tpm, rng).copyTo(img(cv::Rect(at, size)));
         return;
     }
     const cv::Mat& src = photos.grey[static_cast<std::size_t>(irange(rng, 0, static_cast<int>(photos.grey.size())))];
@@ -258,10 +325,11 @@ cv::Mat make_material(Material m, cv::Size size, double tpm, const PhotoLibrary&
         case Material::concrete: img = plaster(size, tpm * 0.5, rng); break;
         case Material::photo_wall: img = photo_wall(size, tpm, photos, rng); break;
     }
-    add_marks(img, tpm, m == Material::photo_wall ? 1.0 : 4.0, rng);
+    add_marks(img, tpm, m == Material::photo_wall ? 1.0 : 6.0, rng);
     if (posters) {
+        add_fixtures(img, tpm, rng);
         const double area = size.area() / (tpm * tpm);
-        const int count = static_cast<int>(area / drange(rng, 2.0, 4.0));
+        const int count = static_cast<int>(area / drange(rng, 1.5, 3.0));
         for (int i = 0; i < count; ++i) add_poster(img, photos, tpm, rng);
     }
     add_shading(img, 0.25, rng);

@@ -160,7 +160,7 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
     for (double x = glo.x(); x < ghi.x(); x += 5) {
         for (double z = glo.y(); z < ghi.y(); z += 5) {
             b.horizontal({x, z}, {std::min(x + 5, ghi.x()), std::min(z + 5, ghi.y())}, 0.0,
-                         rng.uniform(0, 2) == 0 ? Material::paving : Material::concrete, 100, b.random_tint(0.05));
+                         rng.uniform(0, 2) == 0 ? Material::paving : Material::concrete, 100, b.random_tint(0.01));
         }
     }
     // Scattered walls, boxes and posts 2-6 m from the path.
@@ -190,14 +190,14 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
         }
         ++placed;
     }
-    // Building fronts around the square, 10-14 m away, for texture on the horizon.
+    // Building fronts around the square, 14-18 m away, for texture on the horizon.
     const Eigen::Vector2d mid = 0.5 * (lo + hi);
-    const double radius = 0.5 * (hi - lo).norm() + rng.uniform(10.0, 14.0);
+    const double radius = 0.5 * (hi - lo).norm() + rng.uniform(14.0, 18.0);
     const int fronts = 10;
     for (int i = 0; i < fronts; ++i) {
         const double a0 = 2 * CV_PI * i / fronts, a1 = 2 * CV_PI * (i + 1) / fronts;
         b.wall(mid + radius * Eigen::Vector2d(std::cos(a0), std::sin(a0)), mid + radius * Eigen::Vector2d(std::cos(a1), std::sin(a1)),
-               rng.uniform(5.0, 9.0), Material::photo_wall, b.random_tint(0.1));
+               rng.uniform(3.5, 6.0), rng.uniform(0, 3) == 0 ? Material::photo_wall : Material::brick, b.random_tint(0.1));
     }
 }
 

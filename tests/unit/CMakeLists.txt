@@ -3,3 +3,6 @@ blindnav_test(test_camera unit SOURCES test_camera_settings.cpp test_pinhole_cam
 blindnav_test(test_io unit SOURCES test_image_sequence.cpp test_trajectory_io.cpp
               LIBS blindnav_io opencv_imgcodecs opencv_videoio)
 blindnav_test(test_eval unit SOURCES test_alignment.cpp test_trajectory_error.cpp LIBS blindnav_eval)
+blindnav_test(test_geometry unit SOURCES test_polyline.cpp LIBS blindnav_geometry)
+blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene_spec.cpp
+              LIBS blindnav_sim opencv_imgproc opencv_calib3d opencv_features2d)
