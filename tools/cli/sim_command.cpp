@@ -24,7 +24,7 @@ namespace {
 struct SimArgs {
     std::string route = "straight", scene, textures, out, pass = "both";
     std::uint64_t seed = 1;
-    bool outdoor = false, no_photos = false, labels_only = false;
+    bool outdoor = false, no_photos = false, labels_only = false, seed_given = false;
     double k1 = 0, k2 = 0, fps = 30;
 };
 
@@ -61,7 +61,7 @@ void run(const SimArgs& a) {
         spec.ceiling = !a.outdoor;
         spec.seed = a.seed;
     }
-    if (a.seed != 1 || a.scene.empty()) spec.seed = a.seed;
+    if (a.seed_given) spec.seed = a.seed;  // a scene file's own seed unless --seed is given
     const std::string photo_dir = find_photos(a);
     std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed << ", textures: "
               << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
@@ -110,7 +110,10 @@ void add_sim_command(CLI::App& app) {
     cmd->add_option("--k2", a->k2, "radial distortion k2 of the rendered camera");
     cmd->add_option("--fps", a->fps, "frame rate")->check(CLI::Range(1.0, 240.0));
     cmd->add_flag("--labels-only", a->labels_only, "write ground truth and labels without images");
-    cmd->callback([a] { run(*a); });
+    cmd->callback([a, cmd] {
+        a->seed_given = cmd->count("--seed") > 0;
+        run(*a);
+    });
 }
 
 }  // namespace blindnav::cli
