@@ -45,7 +45,7 @@ asan: deps
 
 tsan: deps
 	$(MAKE) build BUILD=build-tsan CMAKE_FLAGS="-DBLINDNAV_SANITIZE=thread -DBLINDNAV_BUILD_BENCH=OFF"
-	cd build-tsan && TSAN_OPTIONS=halt_on_error=1 ctest --output-on-failure -j $(JOBS) --timeout 1800
+	cd build-tsan && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/tests/tsan.supp" ctest --output-on-failure -j $(JOBS) --timeout 1800
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

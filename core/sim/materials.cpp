@@ -235,6 +235,9 @@ cv::Mat photo_wall(cv::Size size, double tpm, const PhotoLibrary& photos, cv::RN
             cv::Mat piece;
             cv::resize(src(crop), piece, cv::Size(cell, cell), 0, 0, cv::INTER_AREA);
             if (rng.uniform(0, 2) == 1) cv::flip(piece, piece, 1);
+            if (const int turn = rng.uniform(0, 4); turn > 0) {
+                cv::rotate(piece, piece, turn == 1 ? cv::ROTATE_90_CLOCKWISE : turn == 2 ? cv::ROTATE_180 : cv::ROTATE_90_COUNTERCLOCKWISE);
+            }
             piece(cv::Rect(0, 0, dst.width, dst.height)).copyTo(img(dst));
         }
     }

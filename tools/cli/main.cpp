@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     blindnav::cli::add_eval_command(app);
     blindnav::cli::add_sim_command(app);
+    blindnav::cli::add_record_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

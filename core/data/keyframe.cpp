@@ -1,0 +1,33 @@
+#include "core/data/keyframe.hpp"
+
+#include <algorithm>
+
+namespace blindnav::data {
+
+Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
+                   Eigen::Isometry3d world_to_camera, int width, int height)
+    : id_(id),
+      frame_index_(frame_index),
+      stamp_(stamp),
+      features_(std::move(features)),
+      world_to_camera_(world_to_camera),
+      points_(features_.size(), kNone) {
+    grid_ = feature::FeatureGrid(features_, width, height);
+}
+
+int Keyframe::tracked_points() const {
+    return static_cast<int>(std::count_if(points_.begin(), points_.end(), [](PointId p) { return p != kNone; }));
+}
+
+std::vector<KeyframeId> Keyframe::best_covisible(std::size_t n, int min_weight) const {
+    std::vector<std::pair<int, KeyframeId>> ranked;
+    for (const auto& [id, w] : covisibility_) {
+        if (w >= min_weight) ranked.emplace_back(w, id);
+    }
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+    std::vector<KeyframeId> out;
+    for (std::size_t i = 0; i < ranked.size() && i < n; ++i) out.push_back(ranked[i].second);
+    return out;
+}
+
+}  // namespace blindnav::data

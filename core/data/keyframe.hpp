@@ -1,0 +1,60 @@
+#pragma once
+// A keyframe: a frame kept in the map, with its pose, features, the map point seen by each
+// feature, and its covisibility (how many points it shares with each other keyframe).
+
+#include <map>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/common/timestamp.hpp"
+#include "core/data/ids.hpp"
+#include "core/feature/feature_grid.hpp"
+#include "core/feature/features.hpp"
+
+namespace blindnav::data {
+
+class Keyframe {
+public:
+    Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
+             Eigen::Isometry3d world_to_camera, int width, int height);
+    Keyframe(const Keyframe&) = delete;
+    Keyframe& operator=(const Keyframe&) = delete;
+
+    KeyframeId id() const { return id_; }
+    std::uint64_t frame_index() const { return frame_index_; }
+    Timestamp stamp() const { return stamp_; }
+    const feature::Features& features() const { return features_; }
+    const feature::FeatureGrid& grid() const { return grid_; }
+
+    const Eigen::Isometry3d& world_to_camera() const { return world_to_camera_; }
+    Eigen::Isometry3d camera_to_world() const { return world_to_camera_.inverse(); }
+    Eigen::Vector3d centre() const { return world_to_camera_.inverse().translation(); }
+    void set_world_to_camera(const Eigen::Isometry3d& t) { world_to_camera_ = t; }
+
+    PointId point(std::size_t feature) const { return points_[feature]; }
+    const std::vector<PointId>& points() const { return points_; }
+    void set_point(std::size_t feature, PointId p) { points_[feature] = p; }
+    int tracked_points() const;
+
+    // Covisibility weights (shared points) to other keyframes; kept up to date by the Map.
+    const std::map<KeyframeId, int>& covisibility() const { return covisibility_; }
+    std::vector<KeyframeId> best_covisible(std::size_t n, int min_weight = 1) const;
+    void set_covisibility(std::map<KeyframeId, int> weights) { covisibility_ = std::move(weights); }
+
+    bool bad() const { return bad_; }
+    void set_bad() { bad_ = true; }
+
+private:
+    KeyframeId id_;
+    std::uint64_t frame_index_;
+    Timestamp stamp_;
+    feature::Features features_;
+    feature::FeatureGrid grid_;
+    Eigen::Isometry3d world_to_camera_;
+    std::vector<PointId> points_;
+    std::map<KeyframeId, int> covisibility_;
+    bool bad_ = false;
+};
+
+}  // namespace blindnav::data

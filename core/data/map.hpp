@@ -1,0 +1,59 @@
+#pragma once
+// The map: owner of all keyframes and map points, and keeper of the links between them
+// (observations, covisibility). One mutex guards it: the tracking thread reads under it, local
+// mapping and loop closing write under it.
+
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "core/data/keyframe.hpp"
+#include "core/data/map_point.hpp"
+
+namespace blindnav::data {
+
+class Map {
+public:
+    std::unique_lock<std::mutex> lock() const { return std::unique_lock<std::mutex>(mutex_); }
+
+    Keyframe& add_keyframe(std::uint64_t frame_index, Timestamp stamp, feature::Features features,
+                           const Eigen::Isometry3d& world_to_camera, int width, int height);
+    MapPoint& add_point(const Eigen::Vector3d& position, KeyframeId first_keyframe);
+
+    Keyframe* keyframe(KeyframeId id);
+    const Keyframe* keyframe(KeyframeId id) const;
+    MapPoint* point(PointId id);
+    const MapPoint* point(PointId id) const;
+
+    // Links feature `feature` of `kf` to point `p` (both ways).
+    void associate(KeyframeId kf, std::size_t feature, PointId p);
+    // Unlinks one observation; a point left with fewer than 2 observations is erased.
+    void erase_observation(KeyframeId kf, PointId p);
+    void erase_point(PointId p);
+    void erase_keyframe(KeyframeId kf);
+    // Replaces point `from` by `to` in every keyframe that observes it.
+    void replace_point(PointId from, PointId to);
+
+    // The descriptor closest (median Hamming) to all of the point's observations, its mean viewing
+    // direction and the distance range in which ORB can find it.
+    void update_point_appearance(PointId p, const std::vector<double>& level_scales);
+    // Shared-point counts between `kf` and every other keyframe, both ways.
+    void update_covisibility(KeyframeId kf);
+
+    std::size_t keyframe_count() const { return keyframes_.size(); }
+    std::size_t point_count() const { return points_.size(); }
+    // Keyframes in the order they were recorded (the route), culled ones left out.
+    std::vector<KeyframeId> keyframes_in_order() const;
+    std::vector<PointId> point_ids() const;
+
+private:
+    mutable std::mutex mutex_;
+    std::unordered_map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
+    std::unordered_map<PointId, std::unique_ptr<MapPoint>> points_;
+    std::vector<KeyframeId> order_;
+    KeyframeId next_keyframe_ = 0;
+    PointId next_point_ = 0;
+};
+
+}  // namespace blindnav::data

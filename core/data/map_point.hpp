@@ -1,0 +1,68 @@
+#pragma once
+// A 3D point of the map: position (world frame), the keyframe features that observe it, a
+// representative descriptor, and the distances from which it can be recognized.
+
+#include <map>
+
+#include <Eigen/Core>
+
+#include "core/data/ids.hpp"
+#include "core/feature/features.hpp"
+
+namespace blindnav::data {
+
+class MapPoint {
+public:
+    MapPoint(PointId id, const Eigen::Vector3d& position, KeyframeId first_keyframe)
+        : id_(id), position_(position), first_keyframe_(first_keyframe) {}
+
+    PointId id() const { return id_; }
+    const Eigen::Vector3d& position() const { return position_; }
+    void set_position(const Eigen::Vector3d& p) { position_ = p; }
+    KeyframeId first_keyframe() const { return first_keyframe_; }
+
+    const std::map<KeyframeId, int>& observations() const { return observations_; }
+    void add_observation(KeyframeId kf, int feature) { observations_[kf] = feature; }
+    void erase_observation(KeyframeId kf) { observations_.erase(kf); }
+    int observation_count() const { return static_cast<int>(observations_.size()); }
+
+    const feature::Descriptor& descriptor() const { return descriptor_; }
+    void set_descriptor(const feature::Descriptor& d) { descriptor_ = d; }
+    const Eigen::Vector3d& normal() const { return normal_; }  // mean viewing direction (unit)
+    void set_normal(const Eigen::Vector3d& n) { normal_ = n; }
+    double min_distance() const { return min_distance_; }
+    double max_distance() const { return max_distance_; }
+    void set_distance_range(double lo, double hi) {
+        min_distance_ = lo;
+        max_distance_ = hi;
+    }
+    // Pyramid level at which a feature of this point is expected from distance d.
+    int predict_level(double d, double scale_factor, int levels) const;
+
+    // Tracking statistics: how often the point was in view versus actually matched.
+    void increase_visible(int n = 1) { visible_ += n; }
+    void increase_found(int n = 1) { found_ += n; }
+    double found_ratio() const { return static_cast<double>(found_) / visible_; }
+    int visible() const { return visible_; }
+    int found() const { return found_; }
+    void set_counts(int visible, int found) {
+        visible_ = visible;
+        found_ = found;
+    }
+
+    bool bad() const { return bad_; }
+    void set_bad() { bad_ = true; }
+
+private:
+    PointId id_;
+    Eigen::Vector3d position_;
+    KeyframeId first_keyframe_;
+    std::map<KeyframeId, int> observations_;
+    feature::Descriptor descriptor_{};
+    Eigen::Vector3d normal_ = Eigen::Vector3d::UnitZ();
+    double min_distance_ = 0, max_distance_ = 1e9;
+    int visible_ = 1, found_ = 1;
+    bool bad_ = false;
+};
+
+}  // namespace blindnav::data

@@ -1,0 +1,39 @@
+#pragma once
+// Bundle adjustment of keyframe poses and point positions (local or global), robust (Huber), with
+// chosen keyframes held fixed; observations left with a large error are reported as outliers.
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/camera/pinhole_camera.hpp"
+
+namespace blindnav::optimize {
+
+struct BaCamera {
+    Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();
+    bool fixed = false;
+};
+
+struct BaObservation {
+    std::size_t camera = 0, point = 0;
+    Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+    double information = 1.0;
+    bool outlier = false;  // output
+};
+
+struct BaProblem {
+    std::vector<BaCamera> cameras;
+    std::vector<Eigen::Vector3d> points;
+    std::vector<BaObservation> observations;
+};
+
+struct BaOptions {
+    int iterations = 10;
+    bool robust = true;
+};
+
+// `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the solver failed (the input is then left unchanged).
+bool bundle_adjust(const camera::PinholeCamera& camera, BaProblem& problem, const BaOptions& options = {});
+
+}  // namespace blindnav::optimize

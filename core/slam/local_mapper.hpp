@@ -1,0 +1,41 @@
+#pragma once
+// Local mapping, run on each new keyframe: link its points, cull recently created points that do
+// not hold up, triangulate new points with its covisible keyframes, run a local bundle adjustment
+// and cull keyframes whose points other keyframes already see.
+
+#include <deque>
+
+#include "core/data/map.hpp"
+#include "core/slam/slam_context.hpp"
+
+namespace blindnav::slam {
+
+struct LocalMapperStats {
+    int keyframes_processed = 0;
+    int points_created = 0;
+    int points_culled = 0;
+    int keyframes_culled = 0;
+};
+
+class LocalMapper {
+public:
+    LocalMapper(const SlamContext& context, data::Map& map);
+
+    // Processes one keyframe completely (takes the map lock while it works).
+    void process(data::KeyframeId keyframe);
+    const LocalMapperStats& stats() const { return stats_; }
+
+private:
+    void cull_recent_points(data::KeyframeId current);
+    void triangulate(data::KeyframeId current);
+    void fuse_duplicates(data::KeyframeId current);
+    void local_bundle_adjustment(data::KeyframeId current);
+    void cull_keyframes(data::KeyframeId current);
+
+    const SlamContext& ctx_;
+    data::Map& map_;
+    std::deque<data::PointId> recent_points_;
+    LocalMapperStats stats_;
+};
+
+}  // namespace blindnav::slam

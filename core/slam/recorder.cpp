@@ -1,0 +1,112 @@
+#include "core/slam/recorder.hpp"
+
+#include <chrono>
+
+namespace blindnav::slam {
+namespace {
+
+SlamContext make_context(const camera::CameraSettings& s, const feature::OrbExtractor& e) {
+    SlamContext c;
+    const camera::PinholeCamera& cam = s.camera;
+    c.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
+    c.width = cam.width();
+    c.height = cam.height();
+    c.scale_factor = e.scale_factor();
+    c.level_scales = e.scales();
+    c.level_sigma2 = e.sigma2();
+    return c;
+}
+
+}  // namespace
+
+Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
+    : options_(options),
+      extractor_(settings.orb, settings.camera),
+      mapper_(ctx_, map_),
+      tracker_(ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
+               [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
+    ctx_ = make_context(settings, extractor_);
+    if (!options_.sequential) thread_ = std::thread([this] { mapping_loop(); });
+}
+
+Recorder::~Recorder() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+}
+
+void Recorder::on_keyframe(data::KeyframeId id) {
+    if (options_.sequential) {
+        mapper_.process(id);
+        return;
+    }
+    while (!queue_.push(id)) std::this_thread::sleep_for(std::chrono::microseconds(200));
+}
+
+void Recorder::mapping_loop() {
+    for (;;) {
+        busy_.store(true);
+        auto id = queue_.pop();
+        if (id) {
+            mapper_.process(*id);
+            continue;
+        }
+        busy_.store(false);
+        if (stop_.load()) return;
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+}
+
+void Recorder::finish() {
+    if (options_.sequential) return;
+    while (queue_.size_approx() > 0 || busy_.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
+    const auto start = std::chrono::steady_clock::now();
+    Frame frame;
+    frame.index = next_index_++;
+    frame.stamp = stamp;
+    extractor_.extract(grey, frame.features);
+    index_features(frame, ctx_.width, ctx_.height);
+    const TrackResult r = tracker_.track(std::move(frame));
+    FrameRecord rec;
+    rec.index = next_index_ - 1;
+    rec.stamp = stamp;
+    rec.state = r.state;
+    rec.reference = r.reference;
+    rec.camera_from_reference = r.camera_from_reference;
+    rec.inliers = r.inliers;
+    if (r.state == TrackingState::ok) {
+        auto lock = map_.lock();
+        if (const data::Keyframe* ref = map_.keyframe(r.reference)) {
+            rec.world_to_camera = r.camera_from_reference * ref->world_to_camera();
+        }
+    }
+    rec.track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    frames_.push_back(rec);
+    return frames_.back();
+}
+
+std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory() const {
+    auto lock = map_.lock();
+    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> out;
+    for (const FrameRecord& f : frames_) {
+        if (f.state != TrackingState::ok) continue;
+        const data::Keyframe* ref = map_.keyframe(f.reference);
+        const Eigen::Isometry3d tcw = ref != nullptr ? f.camera_from_reference * ref->world_to_camera() : f.world_to_camera;
+        out.emplace_back(f.stamp, tcw.inverse());
+    }
+    return out;
+}
+
+std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::keyframe_trajectory() const {
+    auto lock = map_.lock();
+    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> out;
+    for (data::KeyframeId id : map_.keyframes_in_order()) {
+        const data::Keyframe* kf = map_.keyframe(id);
+        out.emplace_back(kf->stamp(), kf->camera_to_world());
+    }
+    return out;
+}
+
+}  // namespace blindnav::slam

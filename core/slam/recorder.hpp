@@ -1,0 +1,77 @@
+#pragma once
+// Record mode: runs feature extraction, tracking, local mapping over a camera sequence and leaves
+// the route map behind. Mapping runs in its own thread, or, with `sequential`, in the calling thread
+// right after each keyframe (repeatable results for tests).
+
+#include <atomic>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "core/camera/camera_settings.hpp"
+#include "core/common/ring_buffer.hpp"
+#include "core/data/map.hpp"
+#include "core/feature/orb_extractor.hpp"
+#include "core/slam/local_mapper.hpp"
+#include "core/slam/slam_context.hpp"
+#include "core/slam/tracker.hpp"
+
+namespace blindnav::slam {
+
+struct RecorderOptions {
+    bool sequential = false;
+};
+
+struct FrameRecord {
+    std::uint64_t index = 0;
+    Timestamp stamp;
+    TrackingState state = TrackingState::initializing;
+    data::KeyframeId reference = data::kNone;
+    Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();  // at tracking time
+    int inliers = 0;
+    double track_ms = 0;  // extraction + tracking
+};
+
+class Recorder {
+public:
+    Recorder(const camera::CameraSettings& settings, RecorderOptions options = {});
+    ~Recorder();
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    // Processes one grey image (the camera's size). Returns the frame's tracking result.
+    const FrameRecord& process(const cv::Mat& grey, Timestamp stamp);
+    // Waits for mapping to finish the queued keyframes.
+    void finish();
+
+    const data::Map& map() const { return map_; }
+    data::Map& map() { return map_; }
+    const std::vector<FrameRecord>& frames() const { return frames_; }
+    const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
+    const SlamContext& context() const { return ctx_; }
+    // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.
+    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory() const;
+    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> keyframe_trajectory() const;
+
+private:
+    void on_keyframe(data::KeyframeId id);
+    void mapping_loop();
+
+    SlamContext ctx_;
+    RecorderOptions options_;
+    data::Map map_;
+    feature::OrbExtractor extractor_;
+    LocalMapper mapper_;
+    Tracker tracker_;
+    std::vector<FrameRecord> frames_;
+    std::uint64_t next_index_ = 0;
+
+    RingBuffer<data::KeyframeId> queue_{64, Overflow::reject};
+    std::atomic<bool> busy_{false}, stop_{false};
+    std::thread thread_;
+};
+
+}  // namespace blindnav::slam

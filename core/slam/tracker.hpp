@@ -1,0 +1,69 @@
+#pragma once
+// Frame-to-map tracking, ORB-SLAM's way: a constant-velocity prediction matched against the last
+// frame, falling back to the reference keyframe, then refined against the local map with a robust
+// pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "core/data/map.hpp"
+#include "core/slam/frame.hpp"
+#include "core/slam/slam_context.hpp"
+
+namespace blindnav::slam {
+
+enum class TrackingState { initializing, ok, lost };
+const char* to_string(TrackingState state);
+
+struct TrackResult {
+    TrackingState state = TrackingState::initializing;
+    int inliers = 0;                         // map points the pose rests on
+    bool keyframe = false;                   // the frame became a keyframe
+    data::KeyframeId reference = data::kNone;
+    Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();  // valid when ok
+    std::string note;                        // why initializing/lost, for people
+};
+
+struct TrackerOptions {
+    int max_frames_between_keyframes = 30;   // one per second at 30 fps at least
+    int min_inliers = 30;
+};
+
+class Tracker {
+public:
+    // `on_keyframe` receives each new keyframe (local mapping); `mapping_idle` says whether it can
+    // take one now.
+    Tracker(const SlamContext& context, data::Map& map, std::function<void(data::KeyframeId)> on_keyframe,
+            std::function<bool()> mapping_idle, TrackerOptions options = {});
+
+    TrackResult track(Frame frame);
+    TrackingState state() const { return state_; }
+
+private:
+    TrackResult initialize(Frame& frame);
+    bool track_with_motion_model(Frame& frame);
+    bool track_reference_keyframe(Frame& frame);
+    bool relocalize(Frame& frame);
+    int track_local_map(Frame& frame);
+    int optimize_and_prune(Frame& frame);
+    bool need_keyframe(const Frame& frame, int inliers) const;
+    data::KeyframeId create_keyframe(const Frame& frame);
+    int match_keyframe_brute_force(const data::Keyframe& kf, Frame& frame, double ratio) const;
+
+    const SlamContext& ctx_;
+    data::Map& map_;
+    std::function<void(data::KeyframeId)> on_keyframe_;
+    std::function<bool()> mapping_idle_;
+    TrackerOptions options_;
+
+    TrackingState state_ = TrackingState::initializing;
+    std::optional<Frame> init_reference_;
+    Frame last_;
+    std::optional<Eigen::Isometry3d> velocity_;  // last-to-current motion (world-to-camera)
+    data::KeyframeId reference_kf_ = data::kNone;
+    std::uint64_t last_keyframe_frame_ = 0;
+    int frames_lost_ = 0;
+};
+
+}  // namespace blindnav::slam

@@ -1,0 +1,2 @@
+add_library(blindnav_solve two_view_initializer.cpp triangulation.cpp)
+target_link_libraries(blindnav_solve PUBLIC blindnav_camera blindnav_feature Eigen3::Eigen PRIVATE opencv_calib3d opencv_core)

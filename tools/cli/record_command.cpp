@@ -1,0 +1,81 @@
+// `blindnav record`: builds a route map from a camera sequence (the sighted helper's walk).
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/camera/camera_settings.hpp"
+#include "core/common/error.hpp"
+#include "core/io/image_sequence.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "core/slam/recorder.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/cli/progress.hpp"
+
+namespace blindnav::cli {
+namespace {
+
+struct RecordArgs {
+    std::string camera, images, map_out, traj_out, kf_traj_out;
+    double fps = 0;
+    bool sequential = false;
+};
+
+io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
+    io::Trajectory t;
+    for (const auto& [stamp, pose] : poses) t.push_back({stamp.seconds(), pose});
+    return t;
+}
+
+void run(const RecordArgs& a) {
+    const camera::CameraSettings settings = camera::load_camera_settings(a.camera);
+    auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
+    slam::Recorder recorder(settings, {.sequential = a.sequential});
+    Progress progress("record");
+    const auto start = std::chrono::steady_clock::now();
+    std::size_t frames = 0, tracked = 0;
+    while (auto img = seq->next()) {
+        if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
+            throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" + std::to_string(img->grey.rows) +
+                        " but " + a.camera + " says " + std::to_string(settings.camera.width()) + "x" +
+                        std::to_string(settings.camera.height()));
+        }
+        const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
+        ++frames;
+        tracked += r.state == slam::TrackingState::ok;
+        progress.update(frames, std::max(frames, seq->size()));
+    }
+    recorder.finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!a.traj_out.empty()) io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
+    if (!a.kf_traj_out.empty()) io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
+    nlohmann::ordered_json j;
+    j["frames"] = frames;
+    j["tracked"] = tracked;
+    j["keyframes"] = recorder.map().keyframe_count();
+    j["map_points"] = recorder.map().point_count();
+    j["loops"] = 0;
+    j["seconds"] = seconds;
+    j["fps"] = frames / seconds;
+    std::cout << j.dump() << std::endl;
+}
+
+}  // namespace
+
+void add_record_command(CLI::App& app) {
+    auto a = std::make_shared<RecordArgs>();
+    CLI::App* cmd = app.add_subcommand("record", "build a route map from a camera sequence");
+    cmd->add_option("--camera", a->camera, "camera settings (ORB-SLAM or OpenCV YAML)")->required();
+    cmd->add_option("--images", a->images, "image sequence (TUM, KITTI, EuRoC, folder or video)")->required();
+    cmd->add_option("--map-out", a->map_out, "route map to write");
+    cmd->add_option("--traj-out", a->traj_out, "every tracked frame, TUM form (camera-to-world, map frame)");
+    cmd->add_option("--kf-traj-out", a->kf_traj_out, "keyframes, TUM form");
+    cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
+    cmd->add_flag("--sequential", a->sequential, "run mapping in the calling thread (repeatable results)");
+    cmd->callback([a] { run(*a); });
+}
+
+}  // namespace blindnav::cli
