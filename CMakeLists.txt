@@ -16,6 +16,11 @@ option(BLINDNAV_BUILD_TESTS "Build the tests" ON)
 option(BLINDNAV_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Werror -Wno-deprecated-enum-enum-conversion)
+# Descriptor matching is popcount-bound: x86-64-v2 (every x86 CPU since 2009) has the instruction,
+# the baseline does not. ARM64 has it in its baseline.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=x86-64-v2)
+endif()
 if(BLINDNAV_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

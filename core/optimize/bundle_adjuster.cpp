@@ -24,7 +24,8 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
         if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data())) problem.SetParameterBlockConstant(poses[i].data());
     }
     ceres::Solver::Options options;
-    options.linear_solver_type = ceres::SPARSE_SCHUR;
+    // Dense Schur complement for local windows (tens of cameras), sparse for global adjustment.
+    options.linear_solver_type = ba.cameras.size() <= 60 ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
     options.max_num_iterations = opts.iterations;
     options.num_threads = 1;
     ceres::Solver::Summary summary;

@@ -1,6 +1,7 @@
 #include "core/slam/local_mapper.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
 
@@ -35,6 +36,8 @@ double median_depth(const data::Map& map, const data::Keyframe& kf) {
     return d[d.size() / 2];
 }
 
+constexpr std::size_t kLocalWindow = 12;
+
 }  // namespace
 
 LocalMapper::LocalMapper(const SlamContext& context, data::Map& map) : ctx_(context), map_(map) {}
@@ -49,12 +52,23 @@ void LocalMapper::process(data::KeyframeId id) {
     map_.update_covisibility(id);
     ++stats_.keyframes_processed;
     if (map_.keyframe_count() < 3) return;  // the initial pair was adjusted already
+    using clock = std::chrono::steady_clock;
+    auto ms = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const auto t0 = clock::now();
     cull_recent_points(id);
     triangulate(id);
+    const auto t1 = clock::now();
     fuse_duplicates(id);
     map_.update_covisibility(id);
+    const auto t2 = clock::now();
     local_bundle_adjustment(id);
+    const auto t3 = clock::now();
     cull_keyframes(id);
+    const auto t4 = clock::now();
+    stats_.triangulate_ms += ms(t0, t1);
+    stats_.fuse_ms += ms(t1, t2);
+    stats_.bundle_ms += ms(t2, t3);
+    stats_.cull_ms += ms(t3, t4);
 }
 
 void LocalMapper::cull_recent_points(data::KeyframeId current) {
@@ -167,10 +181,12 @@ void LocalMapper::fuse_duplicates(data::KeyframeId current) {
 
 void LocalMapper::local_bundle_adjustment(data::KeyframeId current) {
     data::Keyframe* kf = map_.keyframe(current);
+    // The current keyframe and its strongest neighbours move; keyframes that also see their points
+    // hold the solution in place.
     std::set<data::KeyframeId> active{current};
-    for (const auto& [nid, w] : kf->covisibility()) active.insert(nid);
+    for (data::KeyframeId nid : kf->best_covisible(kLocalWindow)) active.insert(nid);
     const auto order = map_.keyframes_in_order();
-    bundle_adjust_keyframes(ctx_, map_, active, order.front(), 10);
+    bundle_adjust_keyframes(ctx_, map_, active, order.front(), 5);
 }
 
 void LocalMapper::cull_keyframes(data::KeyframeId current) {

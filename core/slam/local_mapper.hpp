@@ -15,6 +15,7 @@ struct LocalMapperStats {
     int points_created = 0;
     int points_culled = 0;
     int keyframes_culled = 0;
+    double triangulate_ms = 0, fuse_ms = 0, bundle_ms = 0, cull_ms = 0;  // totals
 };
 
 class LocalMapper {

@@ -359,7 +359,9 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const bool timeout = since >= static_cast<std::uint64_t>(options_.max_frames_between_keyframes);
     const bool idle = mapping_idle_();
     const bool weak = inliers < 0.9 * ref_tracked && inliers > 15;
-    return (timeout || idle) && weak;
+    const bool critical = inliers < 0.5 * ref_tracked;
+    const bool spaced = since >= static_cast<std::uint64_t>(options_.min_frames_between_keyframes) || critical;
+    return (timeout || (idle && spaced)) && weak;
 }
 
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {

@@ -27,6 +27,7 @@ struct TrackResult {
 
 struct TrackerOptions {
     int max_frames_between_keyframes = 30;   // one per second at 30 fps at least
+    int min_frames_between_keyframes = 3;    // unless tracking is about to fail
     int min_inliers = 30;
 };
 

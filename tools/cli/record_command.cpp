@@ -1,5 +1,6 @@
 // `blindnav record`: builds a route map from a camera sequence (the sighted helper's walk).
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -60,6 +61,15 @@ void run(const RecordArgs& a) {
     j["loops"] = 0;
     j["seconds"] = seconds;
     j["fps"] = frames / seconds;
+    const auto& m = recorder.mapping_stats();
+    std::vector<double> track;
+    for (const auto& f : recorder.frames()) track.push_back(f.track_ms);
+    std::sort(track.begin(), track.end());
+    std::cerr << "record: tracking median " << (track.empty() ? 0 : track[track.size() / 2]) << " ms/frame; mapping "
+              << m.keyframes_processed << " keyframes: triangulate " << m.triangulate_ms << " ms, fuse " << m.fuse_ms
+              << " ms, bundle adjustment " << m.bundle_ms << " ms, culling " << m.cull_ms << " ms in total; "
+              << m.points_created << " points created, " << m.points_culled << " culled, " << m.keyframes_culled
+              << " keyframes culled\n";
     std::cout << j.dump() << std::endl;
 }
 
