@@ -1,6 +1,7 @@
 #include "core/feature/orb_extractor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/features2d.hpp>
@@ -31,19 +32,41 @@ float orientation(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& ex
     return a < 0 ? a + 360.f : a;
 }
 
+// The BRIEF pattern rotated to 64 orientations (5.6 degree steps, finer than the 12 degree steps
+// of the original steered BRIEF), as offsets in pixels.
+constexpr int kAngleBins = 64;
+struct RotatedPattern {
+    std::array<std::array<cv::Point, 2 * kBriefPairs>, kAngleBins> points;
+};
+
+const RotatedPattern& rotated_pattern() {
+    static const RotatedPattern table = [] {
+        RotatedPattern t;
+        const auto& pattern = brief_pattern();
+        for (int b = 0; b < kAngleBins; ++b) {
+            const double a = 2 * CV_PI * b / kAngleBins, c = std::cos(a), s = std::sin(a);
+            for (int i = 0; i < kBriefPairs; ++i) {
+                const BriefPair& p = pattern[static_cast<std::size_t>(i)];
+                auto rot = [&](int x, int y) { return cv::Point(cvRound(c * x - s * y), cvRound(s * x + c * y)); };
+                t.points[static_cast<std::size_t>(b)][static_cast<std::size_t>(2 * i)] = rot(p.x1, p.y1);
+                t.points[static_cast<std::size_t>(b)][static_cast<std::size_t>(2 * i + 1)] = rot(p.x2, p.y2);
+            }
+        }
+        return t;
+    }();
+    return table;
+}
+
 Descriptor describe(const cv::Mat& blurred, cv::Point2f pt, float angle_deg) {
-    const float a = angle_deg * static_cast<float>(CV_PI / 180.0);
-    const float c = std::cos(a), s = std::sin(a);
-    const int cx = cvRound(pt.x), cy = cvRound(pt.y);
-    auto at = [&](int x, int y) {
-        const int rx = cvRound(c * x - s * y), ry = cvRound(s * x + c * y);
-        return blurred.at<std::uint8_t>(cy + ry, cx + rx);
-    };
+    const int bin = static_cast<int>(std::lround(angle_deg * kAngleBins / 360.0)) % kAngleBins;
+    const auto& pts = rotated_pattern().points[static_cast<std::size_t>(bin)];
+    const std::uint8_t* centre = blurred.ptr<std::uint8_t>(cvRound(pt.y)) + cvRound(pt.x);
+    const auto step = static_cast<std::ptrdiff_t>(blurred.step[0]);
     Descriptor d{};
-    const auto& pattern = brief_pattern();
     for (int i = 0; i < kBriefPairs; ++i) {
-        const BriefPair& p = pattern[static_cast<std::size_t>(i)];
-        if (at(p.x1, p.y1) < at(p.x2, p.y2)) d[static_cast<std::size_t>(i / 64)] |= 1ULL << (i % 64);
+        const cv::Point& a = pts[static_cast<std::size_t>(2 * i)];
+        const cv::Point& b = pts[static_cast<std::size_t>(2 * i + 1)];
+        if (centre[a.y * step + a.x] < centre[b.y * step + b.x]) d[static_cast<std::size_t>(i / 64)] |= 1ULL << (i % 64);
     }
     return d;
 }

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "core/slam/map_maintenance.hpp"
+
 namespace blindnav::slam {
 namespace {
 
@@ -17,11 +19,17 @@ SlamContext make_context(const camera::CameraSettings& s, const feature::OrbExtr
     return c;
 }
 
+camera::OrbSettings doubled(camera::OrbSettings s) {
+    s.n_features *= 2;
+    return s;
+}
+
 }  // namespace
 
 Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
     : options_(options),
       extractor_(settings.orb, settings.camera),
+      init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_),
       tracker_(ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
                [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
@@ -36,7 +44,7 @@ Recorder::~Recorder() {
 
 void Recorder::on_keyframe(data::KeyframeId id) {
     if (options_.sequential) {
-        mapper_.process(id);
+        pending_.push_back(id);
         return;
     }
     while (!queue_.push(id)) std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -57,8 +65,13 @@ void Recorder::mapping_loop() {
 }
 
 void Recorder::finish() {
-    if (options_.sequential) return;
-    while (queue_.size_approx() > 0 || busy_.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (!options_.sequential) {
+        while (queue_.size_approx() > 0 || busy_.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (options_.final_global_bundle_adjustment) {
+        auto lock = map_.lock();
+        global_bundle_adjustment(ctx_, map_, 20);
+    }
 }
 
 const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
@@ -66,8 +79,9 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     Frame frame;
     frame.index = next_index_++;
     frame.stamp = stamp;
-    extractor_.extract(grey, frame.features);
+    (tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_).extract(grey, frame.features);
     index_features(frame, ctx_.width, ctx_.height);
+    const auto extracted = std::chrono::steady_clock::now();
     const TrackResult r = tracker_.track(std::move(frame));
     FrameRecord rec;
     rec.index = next_index_ - 1;
@@ -76,14 +90,27 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.reference = r.reference;
     rec.camera_from_reference = r.camera_from_reference;
     rec.inliers = r.inliers;
+    rec.note = r.note;
     if (r.state == TrackingState::ok) {
         auto lock = map_.lock();
         if (const data::Keyframe* ref = map_.keyframe(r.reference)) {
             rec.world_to_camera = r.camera_from_reference * ref->world_to_camera();
         }
     }
+    rec.extract_ms = std::chrono::duration<double, std::milli>(extracted - start).count();
     rec.track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     frames_.push_back(rec);
+    for (const auto& b : r.backfilled) {
+        for (FrameRecord& f : frames_) {
+            if (f.index != b.index) continue;
+            f.state = TrackingState::ok;
+            f.reference = b.reference;
+            f.camera_from_reference = b.camera_from_reference;
+            f.note = "localized after initialization";
+        }
+    }
+    for (data::KeyframeId id : pending_) mapper_.process(id);
+    pending_.clear();
     return frames_.back();
 }
 

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -22,6 +23,7 @@ namespace blindnav::slam {
 
 struct RecorderOptions {
     bool sequential = false;
+    bool final_global_bundle_adjustment = true;  // once, when the recording ends
 };
 
 struct FrameRecord {
@@ -32,7 +34,9 @@ struct FrameRecord {
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();  // at tracking time
     int inliers = 0;
-    double track_ms = 0;  // extraction + tracking
+    std::string note;       // why initializing or lost
+    double extract_ms = 0;  // feature extraction
+    double track_ms = 0;    // extraction + tracking (mapping excluded)
 };
 
 class Recorder {
@@ -44,7 +48,7 @@ public:
 
     // Processes one grey image (the camera's size). Returns the frame's tracking result.
     const FrameRecord& process(const cv::Mat& grey, Timestamp stamp);
-    // Waits for mapping to finish the queued keyframes.
+    // Waits for mapping to finish the queued keyframes, then refines the whole map once.
     void finish();
 
     const data::Map& map() const { return map_; }
@@ -64,9 +68,11 @@ private:
     RecorderOptions options_;
     data::Map map_;
     feature::OrbExtractor extractor_;
+    feature::OrbExtractor init_extractor_;  // twice the features, until the map exists (as ORB-SLAM)
     LocalMapper mapper_;
     Tracker tracker_;
     std::vector<FrameRecord> frames_;
+    std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;
 
     RingBuffer<data::KeyframeId> queue_{64, Overflow::reject};

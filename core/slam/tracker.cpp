@@ -106,20 +106,29 @@ TrackResult Tracker::initialize(Frame& frame) {
     }
     if (!init_reference_ || frame.index - init_reference_->index > kInitMaxWaitFrames) {
         init_reference_ = frame;
+        init_search_centres_ = frame.features.undistorted;
+        init_frames_.clear();
         r.note = "waiting for movement";
         return r;
     }
-    const std::vector<int> m12 = match::match_in_window(init_reference_->features, frame.features, frame.grid, kInitWindow);
+    const std::vector<int> m12 =
+        match::match_in_window(init_reference_->features, frame.features, frame.grid, init_search_centres_, kInitWindow);
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
         init_reference_ = frame;
+        init_search_centres_ = frame.features.undistorted;
+        init_frames_.clear();
         r.note = "only " + std::to_string(count) + " matches to the reference frame";
         return r;
+    }
+    for (std::size_t i = 0; i < m12.size(); ++i) {
+        if (m12[i] >= 0) init_search_centres_[i] = frame.features.undistorted[static_cast<std::size_t>(m12[i])];
     }
     std::string why;
     const auto tv = solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
     if (!tv) {
         r.note = why;
+        init_frames_.push_back(frame);
         return r;
     }
     std::optional<InitialMap> initial;
@@ -138,6 +147,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         last_keyframe_frame_ = frame.index;
         r.inliers = k2->tracked_points();
         r.reference = reference_kf_;
+        backfill(r, initial->first, initial->second, frame.index);
     }
     on_keyframe_(initial->first);
     on_keyframe_(initial->second);
@@ -149,6 +159,39 @@ TrackResult Tracker::initialize(Frame& frame) {
     r.keyframe = true;
     r.note = "initialized (" + tv->model + ", " + std::to_string(tv->points.size()) + " points)";
     return r;
+}
+
+// The frames between the two initial keyframes were seen before any map existed: localize them now
+// against it, starting from a pose interpolated between the two keyframes.
+void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId second, std::uint64_t second_index) {
+    const data::Keyframe* k1 = map_.keyframe(first);
+    const data::Keyframe* k2 = map_.keyframe(second);
+    const Eigen::Isometry3d t1 = k1->world_to_camera(), t2 = k2->world_to_camera();
+    const Eigen::Quaterniond q1(t1.linear()), q2(t2.linear());
+    for (Frame& f : init_frames_) {
+        const double u = static_cast<double>(f.index - k1->frame_index()) / static_cast<double>(second_index - k1->frame_index());
+        f.world_to_camera.linear() = q1.slerp(u, q2).toRotationMatrix();
+        f.world_to_camera.translation() = (1 - u) * t1.translation() + u * t2.translation();
+        f.reset_matches();
+        std::vector<match::ProjectedPoint> pts;
+        for (const data::Keyframe* kf : {k1, k2}) {
+            for (std::size_t i = 0; i < kf->points().size(); ++i) {
+                const data::MapPoint* p = map_.point(kf->point(i));
+                if (p == nullptr) continue;
+                const Eigen::Vector3d pc = f.world_to_camera * p->position();
+                if (pc.z() <= 0) continue;
+                const Eigen::Vector2d px = project(ctx_.camera, pc);
+                if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height) continue;
+                const int level = kf->features().keypoints[i].octave;
+                pts.push_back({p->id(), px, level, p->descriptor(), 20.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
+            }
+        }
+        match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
+        if (optimize_and_prune(f) >= options_.min_inliers) {
+            r.backfilled.push_back({f.index, first, f.world_to_camera * t1.inverse()});
+        }
+    }
+    init_frames_.clear();
 }
 
 int Tracker::optimize_and_prune(Frame& frame) {

@@ -23,6 +23,13 @@ struct TrackResult {
     data::KeyframeId reference = data::kNone;
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();  // valid when ok
     std::string note;                        // why initializing/lost, for people
+    // Frames seen while initializing, localized once the first map exists (record mode only).
+    struct Backfilled {
+        std::uint64_t index;
+        data::KeyframeId reference;
+        Eigen::Isometry3d camera_from_reference;
+    };
+    std::vector<Backfilled> backfilled;
 };
 
 struct TrackerOptions {
@@ -43,6 +50,7 @@ public:
 
 private:
     TrackResult initialize(Frame& frame);
+    void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second, std::uint64_t second_index);
     bool track_with_motion_model(Frame& frame);
     bool track_reference_keyframe(Frame& frame);
     bool relocalize(Frame& frame);
@@ -60,6 +68,8 @@ private:
 
     TrackingState state_ = TrackingState::initializing;
     std::optional<Frame> init_reference_;
+    std::vector<Eigen::Vector2d> init_search_centres_;  // where each reference feature was last matched
+    std::vector<Frame> init_frames_;                     // frames after the reference, for backfilling
     Frame last_;
     std::optional<Eigen::Isometry3d> velocity_;  // last-to-current motion (world-to-camera)
     data::KeyframeId reference_kf_ = data::kNone;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -74,8 +75,9 @@ Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3
         c.points.push_back(*x);
     }
     if (!parallaxes.empty()) {
-        std::sort(parallaxes.begin(), parallaxes.end());
-        // ORB-SLAM's measure: the 50th smallest parallax (robust to a few far points).
+        // ORB-SLAM's measure: the 50th largest parallax. Far points never have much; what matters
+        // is that enough near points do (and a rotation gives none at all).
+        std::sort(parallaxes.begin(), parallaxes.end(), std::greater<>());
         c.parallax_deg = parallaxes[std::min<std::size_t>(50, parallaxes.size() - 1)];
     }
     return c;
@@ -159,7 +161,9 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
     }
     if (best.points.size() < 0.7 * inliers.size()) return fail("too few inliers triangulate");
     if (best.parallax_deg < options.min_parallax_deg) {
-        return fail("not enough parallax (" + std::to_string(best.parallax_deg) + " deg): move, do not only turn");
+        return fail("not enough parallax (" + std::to_string(best.parallax_deg) + " deg, " + (use_h ? "homography" : "fundamental") +
+                    ", " + std::to_string(best.points.size()) + "/" + std::to_string(inliers.size()) +
+                    " inliers triangulated): move, do not only turn");
     }
     TwoViewResult r;
     r.camera2_from_camera1 = best.t21;

@@ -37,7 +37,9 @@ void run(const RecordArgs& a) {
     slam::Recorder recorder(settings, {.sequential = a.sequential});
     Progress progress("record");
     const auto start = std::chrono::steady_clock::now();
-    std::size_t frames = 0, tracked = 0;
+    std::size_t frames = 0;
+    slam::TrackingState last_state = slam::TrackingState::initializing;
+    std::string last_note;
     while (auto img = seq->next()) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
             throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" + std::to_string(img->grey.rows) +
@@ -46,7 +48,13 @@ void run(const RecordArgs& a) {
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
-        tracked += r.state == slam::TrackingState::ok;
+        // Say when the state changes, and why it is not tracking.
+        if (r.state != last_state || (r.state != slam::TrackingState::ok && r.note != last_note)) {
+            std::cerr << "record: frame " << r.index << " " << slam::to_string(r.state)
+                      << (r.note.empty() ? "" : " (" + r.note + ")") << "\n";
+            last_state = r.state;
+            last_note = r.note;
+        }
         progress.update(frames, std::max(frames, seq->size()));
     }
     recorder.finish();
@@ -55,17 +63,23 @@ void run(const RecordArgs& a) {
     if (!a.kf_traj_out.empty()) io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
     nlohmann::ordered_json j;
     j["frames"] = frames;
-    j["tracked"] = tracked;
+    j["tracked"] = std::count_if(recorder.frames().begin(), recorder.frames().end(),
+                                 [](const slam::FrameRecord& f) { return f.state == slam::TrackingState::ok; });
     j["keyframes"] = recorder.map().keyframe_count();
     j["map_points"] = recorder.map().point_count();
     j["loops"] = 0;
     j["seconds"] = seconds;
     j["fps"] = frames / seconds;
     const auto& m = recorder.mapping_stats();
-    std::vector<double> track;
-    for (const auto& f : recorder.frames()) track.push_back(f.track_ms);
+    std::vector<double> track, extract;
+    for (const auto& f : recorder.frames()) {
+        track.push_back(f.track_ms);
+        extract.push_back(f.extract_ms);
+    }
     std::sort(track.begin(), track.end());
-    std::cerr << "record: tracking median " << (track.empty() ? 0 : track[track.size() / 2]) << " ms/frame; mapping "
+    std::sort(extract.begin(), extract.end());
+    std::cerr << "record: tracking median " << (track.empty() ? 0 : track[track.size() / 2]) << " ms/frame (extraction "
+              << (extract.empty() ? 0 : extract[extract.size() / 2]) << "); mapping "
               << m.keyframes_processed << " keyframes: triangulate " << m.triangulate_ms << " ms, fuse " << m.fuse_ms
               << " ms, bundle adjustment " << m.bundle_ms << " ms, culling " << m.cull_ms << " ms in total; "
               << m.points_created << " points created, " << m.points_culled << " culled, " << m.keyframes_culled
