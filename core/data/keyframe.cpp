@@ -11,8 +11,27 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
       stamp_(stamp),
       features_(std::move(features)),
       world_to_camera_(world_to_camera),
-      points_(features_.size(), kNone) {
+      points_(features_.size(), kNone),
+      width_(width),
+      height_(height) {
     grid_ = feature::FeatureGrid(features_, width, height);
+}
+
+void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
+    feature::Features kept;
+    std::vector<PointId> points;
+    kept.keypoints.reserve(keep.size());
+    kept.undistorted.reserve(keep.size());
+    kept.descriptors.reserve(keep.size());
+    for (std::size_t i : keep) {
+        kept.keypoints.push_back(features_.keypoints[i]);
+        kept.undistorted.push_back(features_.undistorted[i]);
+        kept.descriptors.push_back(features_.descriptors[i]);
+        points.push_back(points_[i]);
+    }
+    features_ = std::move(kept);
+    points_ = std::move(points);
+    grid_ = feature::FeatureGrid(features_, width_, height_);
 }
 
 int Keyframe::tracked_points() const {

@@ -42,6 +42,10 @@ public:
     std::vector<KeyframeId> best_covisible(std::size_t n, int min_weight = 1) const;
     void set_covisibility(std::map<KeyframeId, int> weights) { covisibility_ = std::move(weights); }
 
+    // Keeps only the features at `keep` (ascending), with their point links; the grid is rebuilt.
+    // The map renumbers the points' observations (Map::drop_unmatched_features).
+    void retain_features(const std::vector<std::size_t>& keep);
+
     bool bad() const { return bad_; }
     void set_bad() { bad_ = true; }
 
@@ -54,6 +58,7 @@ private:
     Eigen::Isometry3d world_to_camera_;
     std::vector<PointId> points_;
     std::map<KeyframeId, int> covisibility_;
+    int width_, height_;
     bool bad_ = false;
 };
 

@@ -22,6 +22,23 @@ MapPoint& Map::add_point(const Eigen::Vector3d& position, KeyframeId first_keyfr
     return ref;
 }
 
+Keyframe& Map::restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
+                                const Eigen::Isometry3d& world_to_camera, int width, int height) {
+    auto kf = std::make_unique<Keyframe>(id, frame_index, stamp, std::move(features), world_to_camera, width, height);
+    Keyframe& ref = *kf;
+    keyframes_[id] = std::move(kf);
+    next_keyframe_ = std::max(next_keyframe_, id + 1);
+    return ref;
+}
+
+MapPoint& Map::restore_point(PointId id, const Eigen::Vector3d& position, KeyframeId first_keyframe) {
+    auto p = std::make_unique<MapPoint>(id, position, first_keyframe);
+    MapPoint& ref = *p;
+    points_[id] = std::move(p);
+    next_point_ = std::max(next_point_, id + 1);
+    return ref;
+}
+
 Keyframe* Map::keyframe(KeyframeId id) {
     auto it = keyframes_.find(id);
     return it == keyframes_.end() ? nullptr : it->second.get();
@@ -195,6 +212,19 @@ void Map::update_covisibility(KeyframeId kf_id) {
         }
     }
     kf->set_covisibility(std::move(kept));
+}
+
+void Map::drop_unmatched_features() {
+    for (auto& [kf_id, kf] : keyframes_) {
+        std::vector<std::size_t> keep;
+        for (std::size_t i = 0; i < kf->points().size(); ++i) {
+            if (kf->point(i) != kNone) keep.push_back(i);
+        }
+        for (std::size_t n = 0; n < keep.size(); ++n) {
+            if (MapPoint* p = point(kf->point(keep[n]))) p->add_observation(kf_id, static_cast<int>(n));
+        }
+        kf->retain_features(keep);
+    }
 }
 
 std::vector<KeyframeId> Map::keyframes_in_order() const { return order_; }

@@ -21,6 +21,13 @@ public:
                            const Eigen::Isometry3d& world_to_camera, int width, int height);
     MapPoint& add_point(const Eigen::Vector3d& position, KeyframeId first_keyframe);
 
+    // Re-creating a stored map: objects keep their ids (which must be unused); the links are set
+    // by the loader, which validates them first.
+    Keyframe& restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
+                               const Eigen::Isometry3d& world_to_camera, int width, int height);
+    MapPoint& restore_point(PointId id, const Eigen::Vector3d& position, KeyframeId first_keyframe);
+    void restore_order(std::vector<KeyframeId> order) { order_ = std::move(order); }
+
     Keyframe* keyframe(KeyframeId id);
     const Keyframe* keyframe(KeyframeId id) const;
     MapPoint* point(PointId id);
@@ -40,6 +47,10 @@ public:
     void update_point_appearance(PointId p, const std::vector<double>& level_scales);
     // Shared-point counts between `kf` and every other keyframe, both ways.
     void update_covisibility(KeyframeId kf);
+
+    // When recording ends: features that never became map points are only needed to triangulate
+    // new points, never to localize; dropping them shrinks the map file about threefold.
+    void drop_unmatched_features();
 
     std::size_t keyframe_count() const { return keyframes_.size(); }
     std::size_t point_count() const { return points_.size(); }

@@ -6,3 +6,6 @@ blindnav_test(test_cli_sim integration SOURCES test_cli_sim.cpp
               LIBS blindnav_io blindnav_camera nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(test_cli_sim PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_sim blindnav)
+# The map file fuzzer (clang-14 libFuzzer), bounded to 30 s; skipped when clang is not installed.
+add_test(NAME fuzz_map_file COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR}/fuzz 30)
+set_tests_properties(fuzz_map_file PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)

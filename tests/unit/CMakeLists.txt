@@ -6,3 +6,4 @@ blindnav_test(test_eval unit SOURCES test_alignment.cpp test_trajectory_error.cp
 blindnav_test(test_geometry unit SOURCES test_polyline.cpp LIBS blindnav_geometry)
 blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene_spec.cpp
               LIBS blindnav_sim opencv_imgproc opencv_calib3d opencv_features2d)
+blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixture.cpp LIBS blindnav_mapfile ZLIB::ZLIB)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "core/common/error.hpp"
 #include "core/io/image_sequence.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "core/mapfile/map_file.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/progress.hpp"
@@ -33,6 +35,11 @@ io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isome
 
 void run(const RecordArgs& a) {
     const camera::CameraSettings settings = camera::load_camera_settings(a.camera);
+    if (!a.map_out.empty()) {
+        // Found out now, not after a long walk.
+        const auto dir = std::filesystem::path(a.map_out).parent_path();
+        if (!dir.empty() && !std::filesystem::is_directory(dir)) throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
+    }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
     slam::Recorder recorder(settings, {.sequential = a.sequential});
     Progress progress("record");
@@ -61,6 +68,16 @@ void run(const RecordArgs& a) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!a.traj_out.empty()) io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
     if (!a.kf_traj_out.empty()) io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
+    std::uintmax_t map_bytes = 0;
+    if (!a.map_out.empty()) {
+        if (recorder.map().keyframe_count() < 2) {
+            throw Error("the recording never initialized (no map was built), so " + a.map_out + " was not written");
+        }
+        recorder.map().drop_unmatched_features();
+        mapfile::save(a.map_out, settings, recorder.map());
+        map_bytes = std::filesystem::file_size(a.map_out);
+        std::cerr << "record: map written to " << a.map_out << "\n";
+    }
     nlohmann::ordered_json j;
     j["frames"] = frames;
     j["tracked"] = std::count_if(recorder.frames().begin(), recorder.frames().end(),
@@ -70,6 +87,7 @@ void run(const RecordArgs& a) {
     j["loops"] = 0;
     j["seconds"] = seconds;
     j["fps"] = frames / seconds;
+    j["map_bytes"] = map_bytes;
     const auto& m = recorder.mapping_stats();
     std::vector<double> track, extract;
     for (const auto& f : recorder.frames()) {
