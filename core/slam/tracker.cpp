@@ -10,6 +10,7 @@
 #include "core/match/matcher.hpp"
 #include "core/optimize/pose_optimizer.hpp"
 #include "core/slam/map_initializer.hpp"
+#include "core/slam/map_tracking.hpp"
 #include "core/solve/two_view_initializer.hpp"
 
 namespace blindnav::slam {
@@ -17,10 +18,6 @@ namespace {
 
 constexpr int kInitWindow = 100;           // pixels, initialization search window
 constexpr int kInitMaxWaitFrames = 40;     // a reference older than this is replaced
-
-Eigen::Vector2d project(const camera::PinholeCamera& cam, const Eigen::Vector3d& pc) {
-    return {cam.fx() * pc.x() / pc.z() + cam.cx(), cam.fy() * pc.y() / pc.z() + cam.cy()};
-}
 
 }  // namespace
 
@@ -194,77 +191,15 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
     init_frames_.clear();
 }
 
-int Tracker::optimize_and_prune(Frame& frame) {
-    std::vector<optimize::PoseObservation> obs;
-    std::vector<std::size_t> feature_of;
-    for (std::size_t i = 0; i < frame.points.size(); ++i) {
-        if (frame.points[i] == data::kNone) continue;
-        const data::MapPoint* p = map_.point(frame.points[i]);
-        if (p == nullptr) {
-            frame.points[i] = data::kNone;
-            continue;
-        }
-        const int level = frame.features.keypoints[i].octave;
-        obs.push_back({frame.features.undistorted[i], p->position(), 1.0 / ctx_.level_sigma2[static_cast<std::size_t>(level)], false});
-        feature_of.push_back(i);
-    }
-    if (obs.size() < 10) return 0;
-    const int inliers = optimize::optimize_pose(ctx_.camera, obs, frame.world_to_camera);
-    for (std::size_t k = 0; k < obs.size(); ++k) {
-        if (obs[k].outlier) frame.points[feature_of[k]] = data::kNone;
-    }
-    return inliers;
-}
+int Tracker::optimize_and_prune(Frame& frame) { return slam::optimize_and_prune(ctx_, map_, frame); }
 
 bool Tracker::track_with_motion_model(Frame& frame) {
     frame.world_to_camera = *velocity_ * last_.world_to_camera;
     for (double radius : {15.0, 30.0}) {
-        frame.reset_matches();
-        std::vector<match::ProjectedPoint> pts;
-        for (std::size_t i = 0; i < last_.points.size(); ++i) {
-            const data::MapPoint* p = map_.point(last_.points[i]);
-            if (p == nullptr) continue;
-            const Eigen::Vector3d pc = frame.world_to_camera * p->position();
-            if (pc.z() <= 0) continue;
-            const Eigen::Vector2d px = project(ctx_.camera, pc);
-            if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height) continue;
-            const int level = last_.features.keypoints[i].octave;
-            pts.push_back({p->id(), px, level, p->descriptor(), radius * ctx_.level_scales[static_cast<std::size_t>(level)]});
-        }
-        if (match::match_by_projection(frame.features, frame.grid, pts, frame.points, 0.9) >= 20) break;
+        if (match_from_frame(ctx_, map_, last_, frame, radius) >= 20) break;
     }
     if (frame.matched() < 20) return false;
     return optimize_and_prune(frame) >= 10;
-}
-
-int Tracker::match_keyframe_brute_force(const data::Keyframe& kf, Frame& frame, double ratio) const {
-    frame.reset_matches();
-    std::vector<std::pair<int, int>> pairs;
-    std::vector<int> best_for(frame.features.size(), 256), owner(frame.features.size(), -1);
-    for (std::size_t i = 0; i < kf.features().size(); ++i) {
-        if (kf.point(i) == data::kNone) continue;
-        int best = 256, second = 256, best_j = -1;
-        for (std::size_t j = 0; j < frame.features.size(); ++j) {
-            const int d = feature::hamming(kf.features().descriptors[i], frame.features.descriptors[j]);
-            if (d < best) {
-                second = best;
-                best = d;
-                best_j = static_cast<int>(j);
-            } else if (d < second) {
-                second = d;
-            }
-        }
-        if (best_j < 0 || best > match::kThresholdLow || best > ratio * second) continue;
-        if (best >= best_for[static_cast<std::size_t>(best_j)]) continue;
-        best_for[static_cast<std::size_t>(best_j)] = best;
-        owner[static_cast<std::size_t>(best_j)] = static_cast<int>(i);
-    }
-    for (std::size_t j = 0; j < owner.size(); ++j) {
-        if (owner[j] >= 0) pairs.emplace_back(owner[j], static_cast<int>(j));
-    }
-    match::keep_consistent_rotation(kf.features(), frame.features, pairs);
-    for (const auto& [i, j] : pairs) frame.points[static_cast<std::size_t>(j)] = kf.point(static_cast<std::size_t>(i));
-    return static_cast<int>(pairs.size());
 }
 
 bool Tracker::track_reference_keyframe(Frame& frame) {
@@ -283,111 +218,24 @@ bool Tracker::relocalize(Frame& frame) {
     for (std::size_t k = order.size(); k-- > 0;) {
         if (order.size() - k <= 10 || k % 5 == 0) candidates.push_back(order[k]);
     }
-    for (data::KeyframeId id : candidates) {
-        const data::Keyframe* kf = map_.keyframe(id);
-        if (kf == nullptr || match_keyframe_brute_force(*kf, frame, 0.75) < 30) continue;
-        std::vector<cv::Point3f> object;
-        std::vector<cv::Point2f> image;
-        std::vector<std::size_t> feature_of;
-        for (std::size_t j = 0; j < frame.points.size(); ++j) {
-            const data::MapPoint* p = map_.point(frame.points[j]);
-            if (p == nullptr) continue;
-            object.emplace_back(static_cast<float>(p->position().x()), static_cast<float>(p->position().y()),
-                                static_cast<float>(p->position().z()));
-            image.emplace_back(static_cast<float>(frame.features.undistorted[j].x()),
-                               static_cast<float>(frame.features.undistorted[j].y()));
-            feature_of.push_back(j);
-        }
-        if (object.size() < 30) continue;
-        cv::Mat k_cv, rvec, tvec;
-        cv::eigen2cv(ctx_.camera.K(), k_cv);
-        std::vector<int> inliers;
-        if (!cv::solvePnPRansac(object, image, k_cv, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99, inliers,
-                                cv::SOLVEPNP_EPNP) ||
-            inliers.size() < 30) {
-            continue;
-        }
-        cv::Mat r_cv;
-        cv::Rodrigues(rvec, r_cv);
-        Eigen::Matrix3d r;
-        Eigen::Vector3d t;
-        cv::cv2eigen(r_cv, r);
-        cv::cv2eigen(tvec, t);
-        frame.world_to_camera.linear() = r;
-        frame.world_to_camera.translation() = t;
-        std::vector<bool> keep(frame.points.size(), false);
-        for (int i : inliers) keep[feature_of[static_cast<std::size_t>(i)]] = true;
-        for (std::size_t j = 0; j < frame.points.size(); ++j) {
-            if (!keep[j]) frame.points[j] = data::kNone;
-        }
-        if (optimize_and_prune(frame) >= 30) {
-            reference_kf_ = id;
-            return true;
-        }
+    if (const auto found = relocalize_against(ctx_, map_, frame, candidates, 30)) {
+        reference_kf_ = *found;
+        return true;
     }
     return false;
 }
 
 int Tracker::track_local_map(Frame& frame) {
-    // Local keyframes: those sharing points with the frame, and their best neighbours.
-    std::map<data::KeyframeId, int> sharing;
-    for (data::PointId id : frame.points) {
-        if (const data::MapPoint* p = map_.point(id)) {
-            for (const auto& [kf, f] : p->observations()) ++sharing[kf];
-        }
+    const LocalMapResult r = slam::track_local_map(ctx_, map_, frame);
+    if (r.reference != data::kNone) reference_kf_ = r.reference;
+    // Recording keeps the statistics that decide which points are worth keeping.
+    for (data::PointId id : r.in_view) {
+        if (data::MapPoint* p = map_.point(id)) p->increase_visible();
     }
-    std::set<data::KeyframeId> local;
-    data::KeyframeId best_kf = data::kNone;
-    int best_count = 0;
-    for (const auto& [kf, n] : sharing) {
-        local.insert(kf);
-        if (n > best_count) {
-            best_count = n;
-            best_kf = kf;
-        }
+    for (data::PointId id : r.newly_matched) {
+        if (data::MapPoint* p = map_.point(id)) p->increase_found();
     }
-    for (const auto& [kf, n] : sharing) {
-        if (local.size() >= 80) break;
-        if (const data::Keyframe* k = map_.keyframe(kf)) {
-            for (data::KeyframeId nb : k->best_covisible(10)) local.insert(nb);
-        }
-    }
-    if (best_kf != data::kNone) reference_kf_ = best_kf;
-
-    std::set<data::PointId> already(frame.points.begin(), frame.points.end());
-    std::vector<match::ProjectedPoint> pts;
-    const Eigen::Vector3d centre = frame.world_to_camera.inverse().translation();
-    std::set<data::PointId> seen;
-    for (data::KeyframeId kf_id : local) {
-        const data::Keyframe* kf = map_.keyframe(kf_id);
-        if (kf == nullptr) continue;
-        for (data::PointId id : kf->points()) {
-            if (id == data::kNone || already.count(id) || !seen.insert(id).second) continue;
-            data::MapPoint* p = map_.point(id);
-            if (p == nullptr) continue;
-            const Eigen::Vector3d pc = frame.world_to_camera * p->position();
-            if (pc.z() <= 0) continue;
-            const Eigen::Vector2d px = project(ctx_.camera, pc);
-            if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height) continue;
-            const Eigen::Vector3d ray = p->position() - centre;
-            const double dist = ray.norm();
-            if (dist < 0.8 * p->min_distance() || dist > 1.2 * p->max_distance()) continue;
-            const double view_cos = ray.dot(p->normal()) / dist;
-            if (view_cos < 0.5) continue;
-            p->increase_visible();
-            const int level = p->predict_level(dist, ctx_.scale_factor, ctx_.levels());
-            const double radius = (view_cos > 0.998 ? 2.5 : 4.0) * ctx_.level_scales[static_cast<std::size_t>(level)];
-            pts.push_back({id, px, level, p->descriptor(), radius});
-        }
-    }
-    match::match_by_projection(frame.features, frame.grid, pts, frame.points, 0.8);
-    const int inliers = optimize_and_prune(frame);
-    for (data::PointId id : frame.points) {
-        if (data::MapPoint* p = map_.point(id)) {
-            if (!already.count(id)) p->increase_found();
-        }
-    }
-    return inliers;
+    return r.inliers;
 }
 
 bool Tracker::need_keyframe(const Frame& frame, int inliers) const {

@@ -58,7 +58,6 @@ private:
     int optimize_and_prune(Frame& frame);
     bool need_keyframe(const Frame& frame, int inliers) const;
     data::KeyframeId create_keyframe(const Frame& frame);
-    int match_keyframe_brute_force(const data::Keyframe& kf, Frame& frame, double ratio) const;
 
     const SlamContext& ctx_;
     data::Map& map_;

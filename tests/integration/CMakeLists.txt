@@ -9,3 +9,5 @@ add_dependencies(test_cli_sim blindnav)
 # The map file fuzzer (clang-14 libFuzzer), bounded to 30 s; skipped when clang is not installed.
 add_test(NAME fuzz_map_file COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR}/fuzz 30)
 set_tests_properties(fuzz_map_file PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)
+blindnav_test(test_slam_record integration SOURCES test_slam_record.cpp
+              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile opencv_imgproc)
