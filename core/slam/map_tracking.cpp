@@ -2,6 +2,8 @@
 
 #include <map>
 #include <set>
+#include <unordered_set>
+#include <algorithm>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -153,15 +155,19 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
         }
     }
 
-    const std::set<data::PointId> already(frame.points.begin(), frame.points.end());
+    // The hot loop of tracking (tens of thousands of point references per frame): flat containers.
+    std::vector<data::PointId> already(frame.points.begin(), frame.points.end());
+    std::sort(already.begin(), already.end());
+    auto is_already = [&already](data::PointId id) { return std::binary_search(already.begin(), already.end(), id); };
     std::vector<match::ProjectedPoint> pts;
     const Eigen::Vector3d centre = frame.world_to_camera.inverse().translation();
-    std::set<data::PointId> seen;
+    std::unordered_set<data::PointId> seen;
+    seen.reserve(local.size() * 1024);
     for (data::KeyframeId kf_id : local) {
         const data::Keyframe* kf = map.keyframe(kf_id);
         if (kf == nullptr) continue;
         for (data::PointId id : kf->points()) {
-            if (id == data::kNone || already.count(id) || !seen.insert(id).second) continue;
+            if (id == data::kNone || !seen.insert(id).second || is_already(id)) continue;
             const data::MapPoint* p = map.point(id);
             if (p == nullptr) continue;
             const Eigen::Vector3d pc = frame.world_to_camera * p->position();
@@ -182,7 +188,7 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
     match::match_by_projection(frame.features, frame.grid, pts, frame.points, 0.8);
     result.inliers = optimize_and_prune(ctx, map, frame);
     for (data::PointId id : frame.points) {
-        if (id != data::kNone && !already.count(id)) result.newly_matched.push_back(id);
+        if (id != data::kNone && !is_already(id)) result.newly_matched.push_back(id);
     }
     return result;
 }

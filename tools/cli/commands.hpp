@@ -9,5 +9,6 @@ namespace blindnav::cli {
 void add_eval_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
 void add_record_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
 
 }  // namespace blindnav::cli

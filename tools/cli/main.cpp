@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
     blindnav::cli::add_eval_command(app);
     blindnav::cli::add_sim_command(app);
     blindnav::cli::add_record_command(app);
+    blindnav::cli::add_verify_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

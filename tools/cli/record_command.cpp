@@ -14,6 +14,7 @@
 #include "core/io/image_sequence.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/mapfile/map_file.hpp"
+#include "core/place/map_places.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/progress.hpp"
@@ -74,7 +75,11 @@ void run(const RecordArgs& a) {
             throw Error("the recording never initialized (no map was built), so " + a.map_out + " was not written");
         }
         recorder.map().drop_unmatched_features();
-        mapfile::save(a.map_out, settings, recorder.map());
+        const auto vocabulary_start = std::chrono::steady_clock::now();
+        const place::Vocabulary vocabulary = place::train_vocabulary(recorder.map());
+        std::cerr << "record: place recognition vocabulary of " << vocabulary.word_count() << " words trained in "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - vocabulary_start).count() << " s\n";
+        mapfile::save(a.map_out, settings, recorder.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
         map_bytes = std::filesystem::file_size(a.map_out);
         std::cerr << "record: map written to " << a.map_out << "\n";
     }

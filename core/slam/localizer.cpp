@@ -1,0 +1,158 @@
+#include "core/slam/localizer.hpp"
+
+#include <chrono>
+
+#include <opencv2/core.hpp>
+
+#include "core/place/map_places.hpp"
+#include "core/slam/map_tracking.hpp"
+
+namespace blindnav::slam {
+
+const char* to_string(LocalizationState s) {
+    switch (s) {
+        case LocalizationState::localized: return "localized";
+        case LocalizationState::low_confidence: return "low_confidence";
+        case LocalizationState::lost: return "lost";
+    }
+    return "?";
+}
+
+Localizer::Localizer(const camera::CameraSettings& settings, const data::Map& map, place::Vocabulary vocabulary,
+                     LocalizerOptions options)
+    : map_(map), options_(options), extractor_(settings.orb, settings.camera), vocabulary_(std::move(vocabulary)) {
+    const camera::PinholeCamera& cam = settings.camera;
+    ctx_.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
+    ctx_.width = cam.width();
+    ctx_.height = cam.height();
+    ctx_.scale_factor = extractor_.scale_factor();
+    ctx_.level_scales = extractor_.scales();
+    ctx_.level_sigma2 = extractor_.sigma2();
+    if (vocabulary_.empty()) vocabulary_ = place::train_vocabulary(map_);
+    database_ = place::index_keyframes(map_, vocabulary_);
+}
+
+LocalizationResult Localizer::lose(std::string reason) {
+    last_.reset();
+    velocity_.reset();
+    unconfirmed_ = false;
+    dead_reckoning_ = 0;
+    LocalizationResult r;
+    r.state = LocalizationState::lost;
+    r.reason = std::move(reason);
+    return r;
+}
+
+LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
+    const auto start = std::chrono::steady_clock::now();
+    double extract_ms = 0;
+    bool tried = false;
+    auto finish = [&](LocalizationResult r) {
+        r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        r.extract_ms = extract_ms;
+        r.tried_place_recognition = tried;
+        return r;
+    };
+    Frame frame;
+    frame.index = index_++;
+    frame.stamp = stamp;
+    extractor_.extract(grey, frame.features);
+    index_features(frame, ctx_.width, ctx_.height);
+    frame.reset_matches();
+    extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    if (static_cast<int>(frame.features.size()) < options_.min_features) {
+        const double mean = cv::mean(grey)[0];
+        return finish(lose(mean < options_.min_mean_intensity ? "too dark to see" : "no texture in view (" + std::to_string(frame.features.size()) + " features)"));
+    }
+
+    LocalizationResult r;
+    const bool had_pose = last_.has_value();
+    bool tracked = had_pose && track(frame, r);
+    if (!tracked || r.inliers < options_.min_inliers_localized) {
+        // Not (well) tracked: ask place recognition, which can also replace a weak pose.
+        Frame attempt = frame;
+        LocalizationResult rr;
+        tried = true;
+        if (relocalize(attempt, rr) && (!tracked || rr.inliers > r.inliers)) {
+            frame = std::move(attempt);
+            r = rr;
+            tracked = true;
+        }
+    }
+    if (!tracked || r.inliers < options_.min_inliers_tracking) {
+        if (had_pose && velocity_ && dead_reckoning_ < options_.max_dead_reckoning_frames) {
+            // Coast on the last motion for a moment, and say so.
+            ++dead_reckoning_;
+            Frame coast;
+            coast.index = frame.index;
+            coast.stamp = stamp;
+            coast.world_to_camera = *velocity_ * last_->world_to_camera;
+            coast.features = last_->features;
+            coast.points = last_->points;
+            LocalizationResult c;
+            c.state = LocalizationState::low_confidence;
+            c.reason = "no map match: position estimated from the last movement";
+            c.world_to_camera = coast.world_to_camera;
+            c.reference = reference_;
+            last_ = std::move(coast);
+            return finish(c);
+        }
+        return finish(lose(had_pose ? "lost the map: no mapped place in view" : "place not recognized in the map"));
+    }
+    dead_reckoning_ = 0;
+    if (had_pose && !r.relocalized) velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
+    if (r.relocalized) velocity_.reset();
+    r.world_to_camera = frame.world_to_camera;
+    reference_ = r.reference;
+    if (r.inliers < options_.min_inliers_localized) {
+        r.state = LocalizationState::low_confidence;
+        r.reason = "few map points matched (" + std::to_string(r.inliers) + ")";
+    } else if (r.relocalized && !unconfirmed_ && !had_pose) {
+        // A pose from place recognition alone is confirmed by the next frame before it is trusted.
+        r.state = LocalizationState::low_confidence;
+        r.reason = "place recognized, confirming";
+    } else {
+        r.state = LocalizationState::localized;
+    }
+    unconfirmed_ = r.relocalized && !had_pose;
+    last_ = std::move(frame);
+    return finish(r);
+}
+
+bool Localizer::track(Frame& frame, LocalizationResult& r) {
+    frame.world_to_camera = (velocity_ ? *velocity_ : Eigen::Isometry3d::Identity()) * last_->world_to_camera;
+    bool ok = false;
+    for (double radius : {15.0, 30.0}) {
+        if (match_from_frame(ctx_, map_, *last_, frame, radius) >= 20) break;
+    }
+    if (frame.matched() >= 20) ok = optimize_and_prune(ctx_, map_, frame) >= 10;
+    if (!ok) {
+        const data::Keyframe* ref = map_.keyframe(reference_);
+        if (ref == nullptr || match_keyframe_brute_force(*ref, frame, 0.7) < 15) return false;
+        frame.world_to_camera = last_->world_to_camera;
+        if (optimize_and_prune(ctx_, map_, frame) < 10) return false;
+    }
+    const LocalMapResult local = track_local_map(ctx_, map_, frame, {reference_});
+    r.inliers = local.inliers;
+    r.reference = local.reference != data::kNone ? local.reference : reference_;
+    r.relocalized = false;
+    return true;
+}
+
+bool Localizer::relocalize(Frame& frame, LocalizationResult& r) {
+    const place::BowVector bow = vocabulary_.transform(frame.features.descriptors);
+    std::vector<data::KeyframeId> candidates;
+    for (const auto& c : database_.query(bow, options_.place_candidates)) candidates.push_back(c.keyframe);
+    frame.reset_matches();
+    const auto found = relocalize_against(ctx_, map_, frame, candidates, options_.relocalization_min_inliers);
+    if (!found) return false;
+    const LocalMapResult local = track_local_map(ctx_, map_, frame, {*found});
+    if (local.inliers < options_.min_inliers_localized) return false;  // a weak guess is no fix
+    r.inliers = local.inliers;
+    r.reference = local.reference != data::kNone ? local.reference : *found;
+    r.relocalized = true;
+    return true;
+}
+
+}  // namespace blindnav::slam

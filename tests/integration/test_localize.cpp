@@ -1,0 +1,158 @@
+// Localization in a stored route map against exact ground truth: the navigate pass of a synthetic
+// route in the map its record pass built (through the map file), a 1 s blackout, and a walk in a
+// place that is not in the map.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/eval/trajectory_error.hpp"
+#include "core/mapfile/map_file.hpp"
+#include "core/place/map_places.hpp"
+#include "core/sim/route.hpp"
+#include "core/sim/simulation.hpp"
+#include "core/slam/localizer.hpp"
+#include "core/slam/recorder.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace blindnav {
+namespace {
+
+sim::SceneSpec scene(const std::string& route, unsigned seed, bool outdoor = false) {
+    sim::SceneSpec spec;
+    spec.name = route;
+    spec.route = sim::named_route(route);
+    spec.seed = seed;
+    spec.outdoor = outdoor;
+    spec.ceiling = !outdoor;
+    return spec;
+}
+
+cv::Mat grey_of(const cv::Mat& bgr) {
+    cv::Mat g;
+    cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+    return g;
+}
+
+// One recorded map shared by the tests (recording takes a while).
+class Localize : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        photos_ = new sim::PhotoLibrary(sim::load_photos(test::shared_path("photos").string()));
+        sim_ = new sim::Simulation(scene("straight", 3), {}, *photos_);
+        settings_ = new camera::CameraSettings();
+        settings_->camera = sim_->camera().pinhole();
+        slam::Recorder rec(*settings_, {.sequential = true});
+        io::Trajectory gt, est;
+        for (std::size_t i = 0; i < sim_->frame_count(sim::Pass::record); ++i) {
+            const sim::RenderedFrame f = sim_->frame(sim::Pass::record, i);
+            rec.process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
+            gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+        }
+        rec.finish();
+        for (const auto& [stamp, pose] : rec.trajectory()) est.push_back({stamp.seconds(), pose});
+        // The record pass's own alignment maps map coordinates to the ground truth.
+        map_to_world_ = new Sim3(eval::absolute_trajectory_error(gt, est, {}).alignment);
+        rec.map().drop_unmatched_features();
+        const place::Vocabulary vocabulary = place::train_vocabulary(rec.map());
+        bytes_ = new std::vector<std::uint8_t>(
+            mapfile::encode(*settings_, rec.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}}));
+    }
+    static void TearDownTestSuite() {
+        delete bytes_;
+        delete map_to_world_;
+        delete settings_;
+        delete sim_;
+        delete photos_;
+    }
+
+    // A localizer over the map as read back from its file.
+    struct Loaded {
+        mapfile::RouteMap route;
+        std::unique_ptr<slam::Localizer> localizer;
+    };
+    static Loaded load() {
+        Loaded l{mapfile::decode(bytes_->data(), bytes_->size(), "mem"), nullptr};
+        place::Vocabulary v = place::Vocabulary::deserialize(l.route.extra_sections.at(mapfile::tag(place::kVocabularySection)), "mem");
+        l.localizer = std::make_unique<slam::Localizer>(l.route.settings, *l.route.map, std::move(v));
+        return l;
+    }
+
+    static sim::PhotoLibrary* photos_;
+    static sim::Simulation* sim_;
+    static camera::CameraSettings* settings_;
+    static Sim3* map_to_world_;
+    static std::vector<std::uint8_t>* bytes_;
+};
+sim::PhotoLibrary* Localize::photos_ = nullptr;
+sim::Simulation* Localize::sim_ = nullptr;
+camera::CameraSettings* Localize::settings_ = nullptr;
+Sim3* Localize::map_to_world_ = nullptr;
+std::vector<std::uint8_t>* Localize::bytes_ = nullptr;
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
+    Loaded l = load();
+    const std::vector<std::uint8_t> before = mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections);
+    std::size_t frames = 0, localized = 0;
+    double first_fix = -1;
+    std::vector<double> errors;
+    for (std::size_t i = 0; i < sim_->frame_count(sim::Pass::navigate); ++i) {
+        const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
+        const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
+        ++frames;
+        if (r.state != slam::LocalizationState::localized) continue;
+        ++localized;
+        if (first_fix < 0) first_fix = f.t - sim_->samples(sim::Pass::navigate).front().t;
+        const Eigen::Vector3d estimate = map_to_world_->apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
+        errors.push_back((estimate - f.camera_to_world.translation()).norm());
+    }
+    ASSERT_FALSE(errors.empty());
+    std::cerr << "navigate: " << localized << "/" << frames << " localized, first fix " << first_fix << " s, error median "
+              << percentile(errors, 0.5) * 100 << " cm, p95 " << percentile(errors, 0.95) * 100 << " cm\n";
+    EXPECT_GE(static_cast<double>(localized), 0.98 * static_cast<double>(frames));
+    EXPECT_LE(first_fix, 1.0);
+    EXPECT_LE(percentile(errors, 0.5), 0.03);
+    EXPECT_LE(percentile(errors, 0.95), 0.10);
+    EXPECT_EQ(mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections), before) << "localization changed the map";
+}
+
+TEST_F(Localize, ABlackoutIsReportedAtOnceAndRecoveredFrom) {
+    Loaded l = load();
+    const cv::Mat black(480, 640, CV_8U, cv::Scalar(0));
+    const std::size_t blackout_start = 120, blackout_end = 150;  // 1 s at 30 fps
+    long recovered_at = -1;
+    for (std::size_t i = 0; i < 200; ++i) {
+        const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
+        const bool dark = i >= blackout_start && i < blackout_end;
+        const slam::LocalizationResult r = l.localizer->process(dark ? black : grey_of(f.bgr), Timestamp::from_seconds(f.t));
+        if (dark) {
+            EXPECT_EQ(r.state, slam::LocalizationState::lost) << "frame " << i;
+            EXPECT_NE(r.reason.find("dark"), std::string::npos) << r.reason;
+        }
+        if (i >= blackout_end && recovered_at < 0 && r.state == slam::LocalizationState::localized) recovered_at = static_cast<long>(i);
+    }
+    ASSERT_GE(recovered_at, 0) << "never localized again after the blackout";
+    EXPECT_LE(static_cast<double>(recovered_at - static_cast<long>(blackout_end)) / 30.0, 0.5);
+}
+
+TEST_F(Localize, APlaceThatIsNotInTheMapIsNeverReportedLocalized) {
+    Loaded l = load();
+    sim::Simulation elsewhere(scene("zigzag", 11, true), {}, *photos_);
+    std::size_t localized = 0, lost = 0;
+    for (std::size_t i = 0; i < elsewhere.frame_count(sim::Pass::record); i += 2) {
+        const sim::RenderedFrame f = elsewhere.frame(sim::Pass::record, i);
+        const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
+        if (r.state == slam::LocalizationState::localized) ++localized;
+        if (r.state == slam::LocalizationState::lost) ++lost;
+    }
+    EXPECT_EQ(localized, 0u);
+    EXPECT_GT(lost, 0u);
+}
+
+}  // namespace
+}  // namespace blindnav
