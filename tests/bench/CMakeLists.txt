@@ -4,3 +4,6 @@ target_link_libraries(bench_ring_buffer PRIVATE blindnav_common benchmark::bench
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE blindnav_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}")
+add_executable(bench_slam bench_slam.cpp)
+target_link_libraries(bench_slam PRIVATE blindnav_slam blindnav_sim blindnav_place benchmark::benchmark opencv_features2d opencv_imgproc)
+target_compile_definitions(bench_slam PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}")
