@@ -17,27 +17,35 @@ constexpr int kOrientRadius = 15;   // intensity-centroid disk
 constexpr int kCell = 32;           // FAST detection cell (pixels of the level)
 
 float orientation(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& extent) {
-    const int cx = cvRound(pt.x), cy = cvRound(pt.y);
-    double m01 = 0, m10 = 0;
-    for (int dy = -kOrientRadius; dy <= kOrientRadius; ++dy) {
-        const std::uint8_t* row = img.ptr<std::uint8_t>(cy + dy);
-        const int e = extent[static_cast<std::size_t>(std::abs(dy))];
+    // Intensity centroid over the disk, rows taken in symmetric pairs and integer sums (as ORB does):
+    // half the passes, and loops the compiler vectorizes.
+    const std::uint8_t* centre = img.ptr<std::uint8_t>(cvRound(pt.y)) + cvRound(pt.x);
+    const auto step = static_cast<std::ptrdiff_t>(img.step[0]);
+    int m10 = 0, m01 = 0;
+    for (int dx = -kOrientRadius; dx <= kOrientRadius; ++dx) m10 += dx * centre[dx];
+    for (int dy = 1; dy <= kOrientRadius; ++dy) {
+        const int e = extent[static_cast<std::size_t>(dy)];
+        const std::uint8_t* below = centre + dy * step;
+        const std::uint8_t* above = centre - dy * step;
+        int row_difference = 0;
         for (int dx = -e; dx <= e; ++dx) {
-            const int v = row[cx + dx];
-            m10 += dx * v;
-            m01 += dy * v;
+            const int b = below[dx], a = above[dx];
+            row_difference += b - a;
+            m10 += dx * (b + a);
         }
+        m01 += dy * row_difference;
     }
-    float a = static_cast<float>(std::atan2(m01, m10) * 180.0 / CV_PI);
-    return a < 0 ? a + 360.f : a;
+    float angle = static_cast<float>(std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / CV_PI);
+    return angle < 0 ? angle + 360.f : angle;
 }
 
 // The BRIEF pattern rotated to 64 orientations (5.6 degree steps, finer than the 12 degree steps
-// of the original steered BRIEF), as offsets in pixels.
+// of the original steered BRIEF), as signed byte offsets: 64 KB, so the table stays in cache.
 constexpr int kAngleBins = 64;
-struct RotatedPattern {
-    std::array<std::array<cv::Point, 2 * kBriefPairs>, kAngleBins> points;
+struct RotatedTest {
+    std::int8_t x1, y1, x2, y2;
 };
+using RotatedPattern = std::array<std::array<RotatedTest, kBriefPairs>, kAngleBins>;
 
 const RotatedPattern& rotated_pattern() {
     static const RotatedPattern table = [] {
@@ -47,9 +55,9 @@ const RotatedPattern& rotated_pattern() {
             const double a = 2 * CV_PI * b / kAngleBins, c = std::cos(a), s = std::sin(a);
             for (int i = 0; i < kBriefPairs; ++i) {
                 const BriefPair& p = pattern[static_cast<std::size_t>(i)];
-                auto rot = [&](int x, int y) { return cv::Point(cvRound(c * x - s * y), cvRound(s * x + c * y)); };
-                t.points[static_cast<std::size_t>(b)][static_cast<std::size_t>(2 * i)] = rot(p.x1, p.y1);
-                t.points[static_cast<std::size_t>(b)][static_cast<std::size_t>(2 * i + 1)] = rot(p.x2, p.y2);
+                auto rx = [&](int x, int y) { return static_cast<std::int8_t>(cvRound(c * x - s * y)); };
+                auto ry = [&](int x, int y) { return static_cast<std::int8_t>(cvRound(s * x + c * y)); };
+                t[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)] = {rx(p.x1, p.y1), ry(p.x1, p.y1), rx(p.x2, p.y2), ry(p.x2, p.y2)};
             }
         }
         return t;
@@ -59,14 +67,18 @@ const RotatedPattern& rotated_pattern() {
 
 Descriptor describe(const cv::Mat& blurred, cv::Point2f pt, float angle_deg) {
     const int bin = static_cast<int>(std::lround(angle_deg * kAngleBins / 360.0)) % kAngleBins;
-    const auto& pts = rotated_pattern().points[static_cast<std::size_t>(bin)];
+    const auto& tests = rotated_pattern()[static_cast<std::size_t>(bin)];
     const std::uint8_t* centre = blurred.ptr<std::uint8_t>(cvRound(pt.y)) + cvRound(pt.x);
     const auto step = static_cast<std::ptrdiff_t>(blurred.step[0]);
     Descriptor d{};
-    for (int i = 0; i < kBriefPairs; ++i) {
-        const cv::Point& a = pts[static_cast<std::size_t>(2 * i)];
-        const cv::Point& b = pts[static_cast<std::size_t>(2 * i + 1)];
-        if (centre[a.y * step + a.x] < centre[b.y * step + b.x]) d[static_cast<std::size_t>(i / 64)] |= 1ULL << (i % 64);
+    for (std::size_t w = 0; w < 4; ++w) {
+        std::uint64_t bits = 0;
+        for (std::size_t i = 0; i < 64; ++i) {
+            const RotatedTest& t = tests[w * 64 + i];
+            const bool less = centre[t.y1 * step + t.x1] < centre[t.y2 * step + t.x2];
+            bits |= static_cast<std::uint64_t>(less) << i;
+        }
+        d[w] = bits;
     }
     return d;
 }
@@ -78,30 +90,33 @@ void keep_spread(std::vector<cv::KeyPoint>& kps, int wanted, cv::Size size) {
     const double cell = std::max(8.0, std::sqrt(static_cast<double>(size.area()) / wanted));
     const int cols = std::max(1, static_cast<int>(std::ceil(size.width / cell)));
     const int rows = std::max(1, static_cast<int>(std::ceil(size.height / cell)));
-    std::vector<std::vector<cv::KeyPoint>> cells(static_cast<std::size_t>(cols * rows));
-    for (const auto& k : kps) {
-        const int cx = std::min(cols - 1, static_cast<int>(k.pt.x / cell));
-        const int cy = std::min(rows - 1, static_cast<int>(k.pt.y / cell));
-        cells[static_cast<std::size_t>(cy * cols + cx)].push_back(k);
+    // Rank of each corner within its cell (0 = strongest), then the best `wanted` by (rank, response):
+    // flat sorts instead of a vector per cell.
+    struct Ranked {
+        int cell, rank;
+        float response;
+        std::size_t index;
+    };
+    std::vector<Ranked> r(kps.size());
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+        const int cx = std::min(cols - 1, static_cast<int>(kps[i].pt.x / cell));
+        const int cy = std::min(rows - 1, static_cast<int>(kps[i].pt.y / cell));
+        r[i] = {cy * cols + cx, 0, kps[i].response, i};
     }
-    for (auto& c : cells) {
-        std::sort(c.begin(), c.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    std::sort(r.begin(), r.end(), [](const Ranked& a, const Ranked& b) {
+        return a.cell < b.cell || (a.cell == b.cell && (a.response > b.response || (a.response == b.response && a.index < b.index)));
+    });
+    for (std::size_t i = 1; i < r.size(); ++i) {
+        if (r[i].cell == r[i - 1].cell) r[i].rank = r[i - 1].rank + 1;
     }
+    auto better = [](const Ranked& a, const Ranked& b) {
+        return a.rank < b.rank || (a.rank == b.rank && (a.response > b.response || (a.response == b.response && a.index < b.index)));
+    };
+    std::nth_element(r.begin(), r.begin() + wanted, r.end(), better);
+    std::sort(r.begin(), r.begin() + wanted, better);
     std::vector<cv::KeyPoint> out;
     out.reserve(static_cast<std::size_t>(wanted));
-    for (std::size_t rank = 0; static_cast<int>(out.size()) < wanted; ++rank) {
-        std::vector<cv::KeyPoint> layer;
-        for (const auto& c : cells) {
-            if (rank < c.size()) layer.push_back(c[rank]);
-        }
-        if (layer.empty()) break;
-        // Within a rank, stronger corners first (the last rank may be cut).
-        std::sort(layer.begin(), layer.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
-        for (const auto& k : layer) {
-            if (static_cast<int>(out.size()) >= wanted) break;
-            out.push_back(k);
-        }
-    }
+    for (int i = 0; i < wanted; ++i) out.push_back(kps[r[static_cast<std::size_t>(i)].index]);
     kps.swap(out);
 }
 
@@ -140,16 +155,34 @@ void OrbExtractor::detect_level(int level, std::vector<cv::KeyPoint>& kps) const
     const cv::Mat& img = pyramid_[static_cast<std::size_t>(level)];
     kps.clear();
     const int x_end = img.cols - kBorder, y_end = img.rows - kBorder;
-    std::vector<cv::KeyPoint> found;
-    // FAST needs 3 pixels around a corner: detect on a cell grown by 3, keep what lies inside.
-    for (int y0 = kBorder; y0 < y_end; y0 += kCell) {
-        for (int x0 = kBorder; x0 < x_end; x0 += kCell) {
+    const cv::Rect inner(kBorder - 3, kBorder - 3, x_end - kBorder + 6, y_end - kBorder + 6);
+    if (inner.width < 8 || inner.height < 8) return;
+    // ORB-SLAM's rule: per cell, the corners of the high threshold, or where a cell has none, those
+    // of the low one. One FAST pass over the whole level at the high threshold (a call per cell cost
+    // more than the detection itself), then the low threshold only in the cells left empty.
+    std::vector<cv::KeyPoint>& found = fast_buffer_;
+    found.clear();
+    cv::FAST(img(inner), found, settings_.ini_th_fast, true);
+    const int cols = (x_end - kBorder + kCell - 1) / kCell, rows = (y_end - kBorder + kCell - 1) / kCell;
+    std::vector<std::uint8_t>& has = cell_strong_;
+    has.assign(static_cast<std::size_t>(cols * rows), 0);
+    for (auto& k : found) {
+        k.pt.x += static_cast<float>(inner.x);
+        k.pt.y += static_cast<float>(inner.y);
+        if (k.pt.x < kBorder || k.pt.y < kBorder || k.pt.x >= x_end || k.pt.y >= y_end) continue;
+        has[static_cast<std::size_t>(static_cast<int>((k.pt.y - kBorder) / kCell) * cols + static_cast<int>((k.pt.x - kBorder) / kCell))] = 1;
+        kps.push_back(k);
+    }
+    for (int cy = 0; cy < rows; ++cy) {
+        for (int cx = 0; cx < cols; ++cx) {
+            if (has[static_cast<std::size_t>(cy * cols + cx)]) continue;
+            const int x0 = kBorder + cx * kCell, y0 = kBorder + cy * kCell;
             const int x1 = std::min(x0 + kCell, x_end), y1 = std::min(y0 + kCell, y_end);
             if (x1 - x0 < 8 || y1 - y0 < 8) continue;
+            // FAST needs 3 pixels around a corner: detect on the cell grown by 3, keep what lies inside.
             const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
             found.clear();
-            cv::FAST(img(roi), found, settings_.ini_th_fast, true);
-            if (found.empty()) cv::FAST(img(roi), found, settings_.min_th_fast, true);
+            cv::FAST(img(roi), found, settings_.min_th_fast, true);
             for (auto& k : found) {
                 k.pt.x += static_cast<float>(roi.x);
                 k.pt.y += static_cast<float>(roi.y);

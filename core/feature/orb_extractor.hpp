@@ -35,7 +35,10 @@ private:
     std::vector<double> scales_, sigma2_;
     std::vector<int> per_level_;       // features wanted per level
     std::vector<cv::Mat> pyramid_, blurred_;
-    std::vector<int> disk_extent_;     // half-width of the orientation disk per row
+    std::vector<int> disk_extent_;
+    // Scratch space reused between frames (detect_level runs on the extracting thread only).
+    mutable std::vector<cv::KeyPoint> fast_buffer_;
+    mutable std::vector<std::uint8_t> cell_strong_;     // half-width of the orientation disk per row
 };
 
 }  // namespace blindnav::feature

@@ -1,5 +1,6 @@
-# Ceres (Debian's libceres-dev) solves the nonlinear least squares: a proven solver with robust
-# losses and Schur-complement bundle adjustment, instead of hand-written Gauss-Newton.
+# Ceres (Debian's libceres-dev) solves bundle adjustment: a proven solver with robust
+# losses and Schur complements. The six-parameter pose-only problem is solved by hand (see
+# pose_optimizer.cpp): there the setup of a Ceres problem cost more than the solve.
 find_package(Ceres REQUIRED)
-add_library(blindnav_optimize pose_optimizer.cpp bundle_adjuster.cpp)
+add_library(blindnav_optimize pose_optimizer.cpp se3_params.cpp bundle_adjuster.cpp)
 target_link_libraries(blindnav_optimize PUBLIC blindnav_camera Eigen3::Eigen PRIVATE Ceres::ceres)

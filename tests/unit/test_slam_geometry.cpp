@@ -171,6 +171,24 @@ TEST(PoseOptimizer, ConvergesFromAPerturbedPoseAndFlagsOutliers) {
     EXPECT_GE(caught, 75);  // of 80
     EXPECT_LE(wrongly, 8);  // of 320
     EXPECT_EQ(inliers, static_cast<int>(obs.size()) - caught - wrongly);
+    const Eigen::Matrix3d r = estimate.linear();
+    EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+}
+
+TEST(PoseOptimizer, ConvergesFromAFarStartWithoutOutliers) {
+    const Eigen::Isometry3d truth = pose(-20, {-0.3, 0.05, 2.0});
+    std::vector<optimize::PoseObservation> obs;
+    for (const auto& p : cloud(200, 21)) {
+        const Eigen::Vector3d w = truth.inverse() * p;
+        obs.push_back({project(truth, w), w, 1.0, false});
+    }
+    Eigen::Isometry3d estimate = truth;
+    estimate.linear() = estimate.linear() * Eigen::AngleAxisd(0.15, Eigen::Vector3d(0, 1, 0.2).normalized()).toRotationMatrix();
+    estimate.translation() += Eigen::Vector3d(0.2, 0.1, -0.2);
+    EXPECT_EQ(optimize::optimize_pose(kCamera, obs, estimate), 200);
+    EXPECT_LT((estimate.inverse().translation() - truth.inverse().translation()).norm(), 1e-6);
+    EXPECT_LT(rotation_error_deg(estimate.linear(), truth.linear()), 1e-5);
 }
 
 TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
