@@ -16,3 +16,4 @@ blindnav_test(test_localize integration WHOLE SOURCES test_localize.cpp
 blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_verify.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_record_verify PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_record_verify blindnav)
+blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp LIBS blindnav_guidance blindnav_sim)

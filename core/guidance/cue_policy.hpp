@@ -1,0 +1,62 @@
+#pragma once
+// What the user hears and feels, and when. The most urgent cue wins (obstacle > lost > off-route >
+// turn > progress); cues never pile up (at most one per frame, the rest are dropped, not queued); a
+// kind is not repeated faster than its interval; a cue never cuts off a more urgent one that is
+// still playing; "repeat last" is always available.
+
+#include <optional>
+#include <string>
+
+#include "core/guidance/guide.hpp"
+
+namespace blindnav::guidance {
+
+enum class CueKind { obstacle, lost, relocalized, off_route, back_on_route, turn, arrived, progress };
+const char* to_string(CueKind kind);
+
+struct Cue {
+    CueKind kind = CueKind::progress;
+    double t = 0;           // seconds
+    std::string text;       // short speech
+    int priority = 0;       // 0 most urgent
+    std::string earcon;     // sound id for the audio driver
+    std::string haptic;     // vibration pattern id for the haptic driver
+};
+
+struct ObstacleWarning {
+    std::string what;      // "person", "bicycle", ...
+    double distance_m = 0;
+};
+
+struct CuePolicyOptions {
+    double repeat_interval_s = 4.0;    // the same kind again at most this often
+    double progress_every_m = 10.0;
+    int turn_confirm_frames = 3;       // a turn is said once it holds this many frames
+    double speech_seconds_per_char = 0.065;
+};
+
+class CuePolicy {
+public:
+    explicit CuePolicy(CuePolicyOptions options = {}) : options_(options) {}
+
+    // One frame's situation; returns the cue to play now, if any.
+    std::optional<Cue> update(double t, PoseQuality quality, const Guidance& g, const std::optional<ObstacleWarning>& obstacle);
+    std::optional<Cue> repeat_last() const { return last_; }
+
+private:
+    std::optional<Cue> choose(double t, std::optional<Cue> candidate);
+    bool due(CueKind kind, double t) const;
+
+    CuePolicyOptions options_;
+    std::optional<Cue> last_;
+    double playing_until_ = -1;
+    int playing_priority_ = 99;
+    double last_time_[8] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
+    PoseQuality last_quality_ = PoseQuality::trusted;
+    bool ever_trusted_ = false, announced_lost_ = false, off_route_ = false, arrived_ = false;
+    NextStep pending_step_ = NextStep::unknown, said_step_ = NextStep::straight;
+    int pending_frames_ = 0;
+    double next_progress_s_ = -1;
+};
+
+}  // namespace blindnav::guidance

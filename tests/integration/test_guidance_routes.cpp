@@ -1,0 +1,161 @@
+// Guidance on ground-truth poses of the synthetic routes: the route built from the record pass's
+// camera centres, the navigate pass's exact poses fed in, the results checked against the
+// simulator's labels (computed from its own geometry) and against the bars.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/geometry/ground_plane.hpp"
+#include "core/guidance/cue_policy.hpp"
+#include "core/guidance/guide.hpp"
+#include "core/sim/route.hpp"
+#include "core/sim/simulation.hpp"
+
+namespace blindnav {
+namespace {
+
+struct RouteCase {
+    const char* route;
+};
+class GuidanceOnTruth : public ::testing::TestWithParam<RouteCase> {};
+INSTANTIATE_TEST_SUITE_P(Routes, GuidanceOnTruth,
+                         ::testing::Values(RouteCase{"straight"}, RouteCase{"L"}, RouteCase{"U"}, RouteCase{"square"}, RouteCase{"zigzag"}),
+                         [](const auto& info) { return std::string(info.param.route); });
+
+bool step_correct(guidance::NextStep s, double truth_deg) {
+    using guidance::NextStep;
+    if (std::abs(truth_deg) <= 10) return s == NextStep::straight;
+    if (std::abs(truth_deg) >= 150) return s == NextStep::turn_around || s == (truth_deg > 0 ? NextStep::right : NextStep::left);
+    return s == (truth_deg > 0 ? NextStep::right : NextStep::left);
+}
+
+TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
+    sim::SceneSpec spec;
+    spec.name = GetParam().route;
+    spec.route = sim::named_route(GetParam().route);
+    spec.seed = 3;
+    const sim::Simulation sim(spec, {}, sim::PhotoLibrary{});
+    // The route: record-pass camera centres about every 6th frame, as keyframes would be.
+    std::vector<Eigen::Vector2d> centres;
+    const auto& rec = sim.samples(sim::Pass::record);
+    for (std::size_t i = 0; i < rec.size(); i += 6) centres.push_back(geometry::to_ground(rec[i].camera_to_world.translation()));
+    centres.push_back(geometry::to_ground(rec.back().camera_to_world.translation()));
+    guidance::Guide guide(guidance::Route(centres), guidance::GroundFrame::world_y_up());
+    guidance::GuideOptions paper_options;
+    paper_options.method = guidance::StepMethod::paper;
+    guidance::CuePolicy cues;
+
+    int clear = 0, correct = 0, paper_correct = 0;
+    std::vector<double> lateral_errors;
+    double hint = 0, walked = 0;
+    int false_alerts = 0, excursions = 0, announced_in_time = 0;
+    bool truth_off = false, alert_on = false, alert_justified = false;
+    double truth_off_since = -1, last_off_cue = -1e9;
+    bool this_excursion_announced = false;
+    const auto& nav = sim.samples(sim::Pass::navigate);
+    for (std::size_t i = 0; i < nav.size(); ++i) {
+        const sim::FrameLabel label = sim.label(nav[i].camera_to_world, hint, nullptr);
+        hint = label.route_s;
+        if (i > 0) walked += (nav[i].camera_to_world.translation() - nav[i - 1].camera_to_world.translation()).norm();
+        const guidance::Guidance g = guide.update(nav[i].camera_to_world, guidance::PoseQuality::trusted);
+        ASSERT_TRUE(g.valid);
+        lateral_errors.push_back(std::abs(g.lateral_m - label.lateral_m));
+        const auto cue = cues.update(nav[i].t, guidance::PoseQuality::trusted, g, std::nullopt);
+        // Next step, where the truth is clear and the walk is not at its very end.
+        if (label.route_s < sim.recorded_path().length() - 2.0 && (std::abs(label.angle_to_route_deg) <= 10 || std::abs(label.angle_to_route_deg) >= 35)) {
+            ++clear;
+            correct += step_correct(g.next_step, label.angle_to_route_deg);
+            paper_correct += step_correct(g.paper_step, label.angle_to_route_deg);
+        }
+        // Off-route: each true excursion beyond 0.60 m announced (a cue) within 0.5 s. A cue a moment
+        // before the truth crosses 0.60 m (our route is a few cm off the labels') counts for it.
+        if (cue && cue->kind == guidance::CueKind::off_route) last_off_cue = nav[i].t;
+        if (label.off_route && !truth_off) {
+            ++excursions;
+            truth_off_since = nav[i].t;
+            this_excursion_announced = nav[i].t - last_off_cue <= 1.0;
+            announced_in_time += this_excursion_announced;
+        }
+        truth_off = label.off_route;
+        if (cue && cue->kind == guidance::CueKind::off_route && truth_off_since >= 0 && !this_excursion_announced) {
+            this_excursion_announced = true;
+            if (nav[i].t - truth_off_since <= 0.5) ++announced_in_time;
+        }
+        // False alert: an alert episode during which the truth never went beyond 0.60 m.
+        if (g.off_route && !alert_on) alert_justified = false;
+        if (g.off_route && label.lateral_m > 0.60) alert_justified = true;
+        if (!g.off_route && alert_on && !alert_justified) ++false_alerts;
+        alert_on = g.off_route;
+    }
+    std::sort(lateral_errors.begin(), lateral_errors.end());
+    const double step_rate = static_cast<double>(correct) / clear, paper_rate = static_cast<double>(paper_correct) / clear;
+    std::cerr << GetParam().route << ": next step " << 100 * step_rate << " % (paper rule " << 100 * paper_rate << " %) of " << clear
+              << " clear frames; lateral error median " << lateral_errors[lateral_errors.size() / 2] * 100 << " cm; "
+              << announced_in_time << "/" << excursions << " excursions announced within 0.5 s; " << false_alerts
+              << " false alerts in " << walked << " m\n";
+    EXPECT_GE(step_rate, 0.98);
+    EXPECT_LE(lateral_errors[lateral_errors.size() / 2], 0.10);
+    EXPECT_GT(excursions, 0);
+    EXPECT_EQ(announced_in_time, excursions);
+    EXPECT_LE(false_alerts, static_cast<int>(std::floor(walked / 100.0)));
+}
+
+TEST(Guide, WithoutATrustedPoseItSaysNothingAboutTheRoute) {
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}), guidance::GroundFrame::world_y_up());
+    const auto g = guide.update(Eigen::Isometry3d::Identity(), guidance::PoseQuality::low_confidence);
+    EXPECT_FALSE(g.valid);
+    EXPECT_EQ(g.next_step, guidance::NextStep::unknown);
+}
+
+TEST(Guide, SidesFollowTheGroundConvention) {
+    // Route along +z from the origin. A camera at x = -1 (its right, facing +z) is right of the route.
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}), guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+    pose.translation() = Eigen::Vector3d(-1.0, 1.6, 2.0);
+    const auto g = guide.update(pose, guidance::PoseQuality::trusted);
+    EXPECT_NEAR(g.lateral_m, 1.0, 1e-9);
+    EXPECT_GT(g.signed_lateral_m, 0);
+    EXPECT_TRUE(g.off_route);
+    EXPECT_LT(g.heading_error_deg, 0);  // the route is to the left
+    EXPECT_NEAR(g.route_s, 2.0, 1e-9);
+    EXPECT_NEAR(g.route_left, 8.0, 1e-9);
+    guidance::CuePolicy cues;
+    const auto cue = cues.update(0.0, guidance::PoseQuality::trusted, g, std::nullopt);
+    ASSERT_TRUE(cue.has_value());
+    EXPECT_EQ(cue->kind, guidance::CueKind::off_route);
+    EXPECT_EQ(cue->text, "Off route, go left");
+}
+
+TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}), guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+    pose.translation() = Eigen::Vector3d(-1.0, 1.6, 2.0);
+    const auto g = guide.update(pose, guidance::PoseQuality::trusted);
+    guidance::CuePolicy cues;
+    // Off route and an obstacle at once: the obstacle is said, the off-route cue is not queued.
+    const auto first = cues.update(0.0, guidance::PoseQuality::trusted, g, guidance::ObstacleWarning{"person", 1.2});
+    ASSERT_TRUE(first.has_value());
+    EXPECT_EQ(first->kind, guidance::CueKind::obstacle);
+    // While the obstacle warning plays, the less urgent off-route cue does not cut it off.
+    EXPECT_FALSE(cues.update(0.1, guidance::PoseQuality::trusted, g, std::nullopt).has_value());
+    // Once it has finished, off-route is said.
+    const auto later = cues.update(2.0, guidance::PoseQuality::trusted, g, std::nullopt);
+    ASSERT_TRUE(later.has_value());
+    EXPECT_EQ(later->kind, guidance::CueKind::off_route);
+    // Not repeated faster than the interval, and repeat-last gives it back.
+    EXPECT_FALSE(cues.update(3.0, guidance::PoseQuality::trusted, g, std::nullopt).has_value());
+    EXPECT_EQ(cues.repeat_last()->kind, guidance::CueKind::off_route);
+    // Losing the position is said at once, even over a recent cue of lower urgency.
+    const auto lost = cues.update(3.1, guidance::PoseQuality::lost, guidance::Guidance{}, std::nullopt);
+    ASSERT_TRUE(lost.has_value());
+    EXPECT_EQ(lost->kind, guidance::CueKind::lost);
+    EXPECT_EQ(lost->text, "Position lost. Stop and wait.");
+    const auto found = cues.update(6.0, guidance::PoseQuality::trusted, g, std::nullopt);
+    ASSERT_TRUE(found.has_value());
+    EXPECT_EQ(found->kind, guidance::CueKind::relocalized);
+}
+
+}  // namespace
+}  // namespace blindnav
