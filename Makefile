@@ -11,7 +11,7 @@ DEBIAN_PACKAGES := build-essential cmake pkg-config clang-14 libclang-rt-14-dev 
   libeigen3-dev libceres-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev \
   zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
 
-.PHONY: all build deps test bench asan tsan format clean
+.PHONY: all build deps test demo bench asan tsan format clean
 
 all: build
 
@@ -33,6 +33,11 @@ build: $(BUILD)/CMakeCache.txt
 test: deps
 	$(MAKE) build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+# The main job on a built-in synthetic route: sim -> record -> verify -> navigate (a few minutes).
+demo: deps
+	$(MAKE) build
+	tools/demo/run_demo.sh $(BUILD)
 
 bench: deps
 	$(MAKE) build

@@ -78,13 +78,11 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     if (!trusted) {
         // Said at once when the position is lost, then reminded; low confidence counts as lost for
         // guidance (nothing is guessed), but is only announced after the first trusted fix.
-        if ((!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) || due(CueKind::lost, t)) {
+        if ((!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) || (announced_lost_ && due(CueKind::lost, t))) {
             offer(make(CueKind::lost, t, ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost", "long"));
-            if (pick && pick->kind == CueKind::lost) announced_lost_ = true;
         }
     } else {
         if (announced_lost_) offer(make(CueKind::relocalized, t, "Position found", "found", "short"));
-        if (pick && pick->kind == CueKind::relocalized) announced_lost_ = false;
         ever_trusted_ = true;
     }
     last_quality_ = quality;
@@ -103,7 +101,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             pending_step_ = g.next_step;
             pending_frames_ = 1;
         }
-        if (!g.off_route && pending_frames_ >= options_.turn_confirm_frames && pending_step_ != said_step_) {
+        if (!g.off_route && pending_frames_ >= options_.turn_confirm_frames && pending_step_ != said_step_ &&
+            (pending_step_ == NextStep::straight || due(CueKind::turn, t))) {
             if (pending_step_ == NextStep::straight) {
                 said_step_ = NextStep::straight;  // silence is "keep going"
             } else if (auto c = turn_cue(pending_step_, t)) {
@@ -118,6 +117,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     std::optional<Cue> played = choose(t, pick);
     if (played) {
         // What was said is now known to the user.
+        if (played->kind == CueKind::lost) announced_lost_ = true;
+        if (played->kind == CueKind::relocalized) announced_lost_ = false;
         if (played->kind == CueKind::off_route) off_route_ = true;
         if (played->kind == CueKind::back_on_route) off_route_ = false;
         if (played->kind == CueKind::arrived) arrived_ = true;

@@ -31,7 +31,7 @@ struct ObstacleWarning {
 struct CuePolicyOptions {
     double repeat_interval_s = 4.0;    // the same kind again at most this often
     double progress_every_m = 10.0;
-    int turn_confirm_frames = 3;       // a turn is said once it holds this many frames
+    int turn_confirm_frames = 6;       // a turn is said once it holds this many frames (0.2 s)
     double speech_seconds_per_char = 0.065;
 };
 

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/eval/trajectory_error.hpp"
+#include "core/guidance/guide.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
 #include "core/sim/route.hpp"
@@ -119,6 +120,58 @@ TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
     EXPECT_LE(percentile(errors, 0.5), 0.03);
     EXPECT_LE(percentile(errors, 0.95), 0.10);
     EXPECT_EQ(mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections), before) << "localization changed the map";
+}
+
+// The floor under the route fixes "up" and, with the eye height, the scale (the automatic way):
+// checked against the scale the record pass's ground-truth alignment found.
+TEST_F(Localize, TheFloorAndTheEyeHeightGiveTheMetricScale) {
+    Loaded l = load();
+    std::string why;
+    const auto frame = guidance::ground_frame_from_eye_height(*l.route.map, 1.6, &why);
+    ASSERT_TRUE(frame.has_value()) << why;
+    std::cerr << "scale: " << frame->metres_per_unit() << " m/unit from the floor, " << map_to_world_->scale << " from ground truth\n";
+    EXPECT_NEAR(frame->metres_per_unit() / map_to_world_->scale, 1.0, 0.02);
+    // "Up" agrees with the world's y axis.
+    const Eigen::Vector3d up_world = map_to_world_->rotation * frame->up();
+    EXPECT_GT(up_world.y(), std::cos(2.0 * M_PI / 180.0));
+}
+
+// Guidance on the real pipeline (localization in the map, the map's own ground frame and scale),
+// against the simulator's labels: the same bars as on ground-truth poses.
+TEST_F(Localize, GuidanceOnThePipelineMatchesTheLabels) {
+    Loaded l = load();
+    const auto frame = guidance::ground_frame_from_eye_height(*l.route.map, 1.6);
+    ASSERT_TRUE(frame.has_value());
+    std::vector<Eigen::Vector2d> ground;
+    for (data::KeyframeId id : l.route.map->keyframes_in_order()) ground.push_back(frame->to_ground(l.route.map->keyframe(id)->centre()));
+    guidance::Guide guide(guidance::Route(ground), *frame);
+    int clear = 0, correct = 0, off_agree = 0, guided = 0;
+    std::vector<double> lateral_errors;
+    double hint = 0;
+    for (std::size_t i = 0; i < sim_->frame_count(sim::Pass::navigate); ++i) {
+        const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
+        const sim::FrameLabel label = sim_->label(f.camera_to_world, hint, nullptr);
+        hint = label.route_s;
+        const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
+        const auto q = r.state == slam::LocalizationState::localized ? guidance::PoseQuality::trusted : guidance::PoseQuality::low_confidence;
+        const guidance::Guidance g = guide.update(r.world_to_camera.inverse(), q);
+        if (!g.valid) continue;
+        ++guided;
+        lateral_errors.push_back(std::abs(g.lateral_m - label.lateral_m));
+        off_agree += g.off_route == label.off_route;
+        const double a = label.angle_to_route_deg;
+        if (label.route_s < sim_->recorded_path().length() - 2.0 && (std::abs(a) <= 10 || std::abs(a) >= 35)) {
+            ++clear;
+            const auto want = std::abs(a) <= 10 ? guidance::NextStep::straight : (a > 0 ? guidance::NextStep::right : guidance::NextStep::left);
+            correct += g.next_step == want;
+        }
+    }
+    std::sort(lateral_errors.begin(), lateral_errors.end());
+    std::cerr << "pipeline guidance: next step " << 100.0 * correct / clear << " % of " << clear << " clear frames, lateral error median "
+              << 100 * lateral_errors[lateral_errors.size() / 2] << " cm, off-route state agrees on " << 100.0 * off_agree / guided << " %\n";
+    EXPECT_GE(static_cast<double>(correct) / clear, 0.98);
+    EXPECT_LE(lateral_errors[lateral_errors.size() / 2], 0.10);
+    EXPECT_GE(static_cast<double>(off_agree) / guided, 0.95);
 }
 
 TEST_F(Localize, ABlackoutIsReportedAtOnceAndRecoveredFrom) {
