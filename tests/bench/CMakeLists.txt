@@ -7,3 +7,8 @@ target_compile_definitions(bench_sim PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHA
 add_executable(bench_slam bench_slam.cpp)
 target_link_libraries(bench_slam PRIVATE blindnav_slam blindnav_sim blindnav_place benchmark::benchmark opencv_features2d opencv_imgproc)
 target_compile_definitions(bench_slam PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}")
+add_executable(bench_map_load bench_map_load.cpp ../support/map_fixture.cpp)
+target_link_libraries(bench_map_load PRIVATE blindnav_slam blindnav_mapfile blindnav_place benchmark::benchmark)
+add_executable(bench_detector bench_detector.cpp)
+target_link_libraries(bench_detector PRIVATE blindnav_detect benchmark::benchmark opencv_imgcodecs)
+target_compile_definitions(bench_detector PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}" BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")

@@ -17,3 +17,7 @@ blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_v
 target_compile_definitions(test_cli_record_verify PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_record_verify blindnav)
 blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp LIBS blindnav_guidance blindnav_sim)
+blindnav_test(test_localize_routes integration SOURCES test_localize_routes.cpp
+              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_place opencv_imgproc)
+blindnav_test(test_detector_models integration SOURCES test_detector_models.cpp LIBS blindnav_detect opencv_imgcodecs)
+target_compile_definitions(test_detector_models PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")

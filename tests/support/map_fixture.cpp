@@ -20,7 +20,7 @@ void build_fixture_map(data::Map& map, int keyframes, int points, unsigned seed)
     std::vector<Eigen::Vector3d> world;
     for (int i = 0; i < points; ++i) {
         const double side = (i % 2 == 0) ? -1.0 : 1.0;  // two walls, x = -1 and x = +1
-        world.emplace_back(side * (1.0 + 0.05 * u(rng)), -1.0 + 2.0 * u(rng), 2.0 + 6.0 * u(rng));
+        world.emplace_back(side * (1.0 + 0.05 * u(rng)), -1.0 + 2.0 * u(rng), 2.0 + (6.0 + 0.3 * keyframes) * u(rng));
     }
     std::vector<feature::Descriptor> appearance(world.size());
     for (auto& d : appearance) {

@@ -9,7 +9,8 @@
 namespace blindnav::test {
 
 camera::CameraSettings fixture_settings();
-// `keyframes` keyframes 0.3 m apart looking down +z, about `points` points.
+// `keyframes` keyframes 0.3 m apart looking down +z, `points` points spread along the walls of
+// the whole route (those seen by fewer than two keyframes are left out).
 void build_fixture_map(data::Map& map, int keyframes = 6, int points = 300, unsigned seed = 7);
 
 }  // namespace blindnav::test

@@ -9,3 +9,4 @@ blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene
 blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixture.cpp LIBS blindnav_mapfile ZLIB::ZLIB)
 blindnav_test(test_slam_geometry unit SOURCES test_slam_geometry.cpp LIBS blindnav_solve blindnav_optimize)
 blindnav_test(test_orb_extractor unit SOURCES test_orb_extractor.cpp LIBS blindnav_feature opencv_imgproc opencv_features2d)
+blindnav_test(test_detect_decoders unit SOURCES test_detect_decoders.cpp LIBS blindnav_detect)

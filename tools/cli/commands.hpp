@@ -11,5 +11,6 @@ void add_sim_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 void add_navigate_command(CLI::App& app);
+void add_detect_command(CLI::App& app);
 
 }  // namespace blindnav::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     blindnav::cli::add_record_command(app);
     blindnav::cli::add_verify_command(app);
     blindnav::cli::add_navigate_command(app);
+    blindnav::cli::add_detect_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
