@@ -33,21 +33,21 @@ Eigen::Vector2d PinholeCamera::undistort_pixel(const Eigen::Vector2d& pixel) con
     if (distortion_.is_zero()) {
         return xd;
     }
-    // Newton's method on distort(x) = xd, with a central-difference Jacobian; starts from the
-    // distorted point and converges in a few steps for real lenses.
+    // Newton's method on distort(x) = xd with the analytic Jacobian; starts from the distorted point
+    // and converges in a few steps for real lenses.
+    const Distortion& d = distortion_;
     Eigen::Vector2d x = xd;
     for (int i = 0; i < 20; ++i) {
         const Eigen::Vector2d err = distort_normalized(x) - xd;
         if (err.squaredNorm() < 1e-26) {
             break;
         }
-        constexpr double h = 1e-7;
+        const double u = x.x(), v = x.y(), r2 = u * u + v * v;
+        const double radial = 1 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+        const double dr = d.k1 + r2 * (2 * d.k2 + 3 * d.k3 * r2);  // d radial / d r2
         Eigen::Matrix2d jacobian;
-        for (int axis = 0; axis < 2; ++axis) {
-            Eigen::Vector2d step = Eigen::Vector2d::Zero();
-            step[axis] = h;
-            jacobian.col(axis) = (distort_normalized(x + step) - distort_normalized(x - step)) / (2 * h);
-        }
+        jacobian << radial + 2 * u * u * dr + 2 * d.p1 * v + 6 * d.p2 * u, 2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v,
+            2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v, radial + 2 * v * v * dr + 6 * d.p1 * v + 2 * d.p2 * u;
         x -= jacobian.inverse() * err;
     }
     return x;

@@ -1,6 +1,7 @@
 #include "core/data/keyframe.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace blindnav::data {
 
@@ -14,6 +15,10 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
       points_(features_.size(), kNone),
       width_(width),
       height_(height) {
+    // A programming error, not bad input: the feature arrays are filled together.
+    if (features_.undistorted.size() != features_.size() || features_.descriptors.size() != features_.size()) {
+        throw std::logic_error("keyframe features: keypoints, undistorted positions and descriptors differ in number");
+    }
     grid_ = feature::FeatureGrid(features_, width, height);
 }
 

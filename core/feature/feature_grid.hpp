@@ -25,7 +25,9 @@ private:
     std::vector<Eigen::Vector2d> positions_;
     std::vector<int> levels_;
     double cell_w_ = 1, cell_h_ = 1;
-    std::vector<std::vector<int>> cells_;
+    // Compressed rows: the features of cell c are indices_[offsets_[c] .. offsets_[c + 1]) (two
+    // allocations per keyframe instead of one per cell).
+    std::vector<int> offsets_, indices_;
 };
 
 }  // namespace blindnav::feature

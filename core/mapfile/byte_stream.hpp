@@ -55,6 +55,13 @@ public:
         std::memcpy(out, data_ + pos_, n);
         pos_ += n;
     }
+    // The next n bytes in place (no copy), after a bounds check.
+    const std::uint8_t* take(std::size_t n, const char* what) {
+        need(n, what);
+        const std::uint8_t* p = data_ + pos_;
+        pos_ += n;
+        return p;
+    }
     std::size_t remaining() const { return size_ - pos_; }
     [[noreturn]] void fail(const std::string& what) const;
 

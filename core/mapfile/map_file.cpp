@@ -353,9 +353,8 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
         SectionTag t;
         sections.get_bytes(t.data(), 4, "section tag");
         const auto length = sections.count("section length", 1, kMaxFileBytes);
-        std::vector<std::uint8_t> bytes(length);
-        sections.get_bytes(bytes.data(), length, "section body");
-        ByteReader r(bytes.data(), bytes.size(), origin + " [" + tag_name(t) + "]");
+        const std::uint8_t* body = sections.take(length, "section body");
+        ByteReader r(body, length, origin + " [" + tag_name(t) + "]");
         if (next_critical < critical.size() && t == critical[next_critical]) {
             switch (next_critical) {
                 case 0: out.settings = read_camera(r, origin); break;
@@ -380,7 +379,7 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
         } else if (is_critical(t)) {
             throw Error(origin + ": corrupt or newer map file: unexpected critical section '" + tag_name(t) + "'");
         } else {
-            if (!out.extra_sections.emplace(t, std::move(bytes)).second) {
+            if (!out.extra_sections.emplace(t, std::vector<std::uint8_t>(body, body + length)).second) {
                 throw Error(origin + ": corrupt map file: section '" + tag_name(t) + "' appears twice");
             }
         }

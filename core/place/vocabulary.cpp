@@ -144,17 +144,21 @@ WordId Vocabulary::word(const feature::Descriptor& d) const {
 BowVector Vocabulary::transform(const std::vector<feature::Descriptor>& descriptors) const {
     BowVector out;
     if (empty() || descriptors.empty()) return out;
-    std::map<WordId, double> weights;
-    for (const auto& d : descriptors) {
-        const WordId w = word(d);
-        weights[w] += idf_[w];
-    }
+    std::vector<WordId> words;
+    words.reserve(descriptors.size());
+    for (const auto& d : descriptors) words.push_back(word(d));
+    std::sort(words.begin(), words.end());
     double total = 0;
-    for (const auto& [w, x] : weights) total += x;
-    if (total <= 0) return out;
-    for (const auto& [w, x] : weights) {
-        if (x > 0) out.emplace_back(w, x / total);
+    for (std::size_t i = 0; i < words.size();) {
+        std::size_t j = i;
+        while (j < words.size() && words[j] == words[i]) ++j;
+        const double x = idf_[words[i]] * static_cast<double>(j - i);
+        if (x > 0) out.emplace_back(words[i], x);
+        total += x;
+        i = j;
     }
+    if (total <= 0) return {};
+    for (auto& [w, x] : out) x /= total;
     return out;
 }
 

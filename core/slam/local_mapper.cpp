@@ -43,7 +43,7 @@ constexpr std::size_t kLocalWindow = 12;
 LocalMapper::LocalMapper(const SlamContext& context, data::Map& map) : ctx_(context), map_(map) {}
 
 void LocalMapper::process(data::KeyframeId id) {
-    auto lock = map_.lock();
+    std::unique_lock<std::mutex> lock = map_.lock();
     data::Keyframe* kf = map_.keyframe(id);
     if (kf == nullptr) return;
     for (data::PointId p : kf->points()) {
@@ -61,7 +61,12 @@ void LocalMapper::process(data::KeyframeId id) {
     fuse_duplicates(id);
     map_.update_covisibility(id);
     const auto t2 = clock::now();
-    local_bundle_adjustment(id);
+    // Local bundle adjustment: the solve runs without the lock, so tracking is not held up by it.
+    PreparedBundle bundle = prepare_local_bundle(id);
+    lock.unlock();
+    const bool solved = solve_bundle(ctx_, bundle, 5);
+    lock.lock();
+    if (solved) apply_bundle(ctx_, map_, bundle);
     const auto t3 = clock::now();
     cull_keyframes(id);
     const auto t4 = clock::now();
@@ -179,14 +184,14 @@ void LocalMapper::fuse_duplicates(data::KeyframeId current) {
     }
 }
 
-void LocalMapper::local_bundle_adjustment(data::KeyframeId current) {
+PreparedBundle LocalMapper::prepare_local_bundle(data::KeyframeId current) {
     data::Keyframe* kf = map_.keyframe(current);
     // The current keyframe and its strongest neighbours move; keyframes that also see their points
     // hold the solution in place.
     std::set<data::KeyframeId> active{current};
     for (data::KeyframeId nid : kf->best_covisible(kLocalWindow)) active.insert(nid);
     const auto order = map_.keyframes_in_order();
-    bundle_adjust_keyframes(ctx_, map_, active, order.front(), 5);
+    return prepare_bundle(ctx_, map_, active, order.front());
 }
 
 void LocalMapper::cull_keyframes(data::KeyframeId current) {

@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "core/data/map.hpp"
+#include "core/slam/map_maintenance.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -30,7 +31,7 @@ private:
     void cull_recent_points(data::KeyframeId current);
     void triangulate(data::KeyframeId current);
     void fuse_duplicates(data::KeyframeId current);
-    void local_bundle_adjustment(data::KeyframeId current);
+    PreparedBundle prepare_local_bundle(data::KeyframeId current);
     void cull_keyframes(data::KeyframeId current);
 
     const SlamContext& ctx_;

@@ -2,23 +2,21 @@
 
 #include <map>
 
-#include "core/optimize/bundle_adjuster.hpp"
 
 namespace blindnav::slam {
 
-int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::set<data::KeyframeId>& active,
-                            data::KeyframeId gauge, int iterations) {
-    optimize::BaProblem ba;
+PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map, const std::set<data::KeyframeId>& active,
+                              data::KeyframeId gauge) {
+    PreparedBundle out;
+    optimize::BaProblem& ba = out.problem;
     std::map<data::KeyframeId, std::size_t> cam_index;
     std::map<data::PointId, std::size_t> point_index;
-    std::vector<data::KeyframeId> cams;
-    std::vector<data::PointId> pts;
     auto camera_of = [&](data::KeyframeId id) {
         auto it = cam_index.find(id);
         if (it != cam_index.end()) return it->second;
         const data::Keyframe* kf = map.keyframe(id);
         ba.cameras.push_back({kf->world_to_camera(), active.count(id) == 0 || id == gauge});
-        cams.push_back(id);
+        out.cameras.push_back(id);
         cam_index[id] = ba.cameras.size() - 1;
         return ba.cameras.size() - 1;
     };
@@ -32,11 +30,11 @@ int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::s
             if (mp == nullptr) continue;
             point_index[p] = ba.points.size();
             ba.points.push_back(mp->position());
-            pts.push_back(p);
+            out.points.push_back(p);
         }
     }
-    for (std::size_t pi = 0; pi < pts.size(); ++pi) {
-        const data::MapPoint* mp = map.point(pts[pi]);
+    for (std::size_t pi = 0; pi < out.points.size(); ++pi) {
+        const data::MapPoint* mp = map.point(out.points[pi]);
         for (const auto& [kf_id, f] : mp->observations()) {
             const data::Keyframe* kf = map.keyframe(kf_id);
             if (kf == nullptr) continue;
@@ -46,23 +44,42 @@ int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::s
                                        1.0 / ctx.level_sigma2[static_cast<std::size_t>(kp.octave)], false});
         }
     }
-    if (ba.observations.empty()) return 0;
-    if (!optimize::bundle_adjust(ctx.camera, ba, {iterations, true})) return 0;
-    for (std::size_t ci = 0; ci < cams.size(); ++ci) {
-        if (!ba.cameras[ci].fixed) map.keyframe(cams[ci])->set_world_to_camera(ba.cameras[ci].world_to_camera);
+    return out;
+}
+
+bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, int iterations) {
+    if (bundle.problem.observations.empty()) return false;
+    return optimize::bundle_adjust(ctx.camera, bundle.problem, {iterations, true});
+}
+
+int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& bundle) {
+    const optimize::BaProblem& ba = bundle.problem;
+    for (std::size_t ci = 0; ci < bundle.cameras.size(); ++ci) {
+        data::Keyframe* kf = map.keyframe(bundle.cameras[ci]);
+        if (kf != nullptr && !ba.cameras[ci].fixed) kf->set_world_to_camera(ba.cameras[ci].world_to_camera);
     }
-    for (std::size_t pi = 0; pi < pts.size(); ++pi) map.point(pts[pi])->set_position(ba.points[pi]);
+    for (std::size_t pi = 0; pi < bundle.points.size(); ++pi) {
+        if (data::MapPoint* p = map.point(bundle.points[pi])) p->set_position(ba.points[pi]);
+    }
     int removed = 0;
     for (const optimize::BaObservation& o : ba.observations) {
         if (!o.outlier) continue;
-        if (map.point(pts[o.point]) == nullptr) continue;
-        map.erase_observation(cams[o.camera], pts[o.point]);
+        const data::MapPoint* p = map.point(bundle.points[o.point]);
+        if (p == nullptr || p->observations().count(bundle.cameras[o.camera]) == 0) continue;
+        map.erase_observation(bundle.cameras[o.camera], bundle.points[o.point]);
         ++removed;
     }
-    for (std::size_t pi = 0; pi < pts.size(); ++pi) {
-        if (map.point(pts[pi]) != nullptr) map.update_point_appearance(pts[pi], ctx.level_scales);
+    for (data::PointId id : bundle.points) {
+        if (map.point(id) != nullptr) map.update_point_appearance(id, ctx.level_scales);
     }
     return removed;
+}
+
+int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::set<data::KeyframeId>& active,
+                            data::KeyframeId gauge, int iterations) {
+    PreparedBundle bundle = prepare_bundle(ctx, map, active, gauge);
+    if (!solve_bundle(ctx, bundle, iterations)) return 0;
+    return apply_bundle(ctx, map, bundle);
 }
 
 void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations) {

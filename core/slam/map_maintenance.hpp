@@ -3,8 +3,10 @@
 // removed. Used at initialization (global) and by local mapping (local).
 
 #include <set>
+#include <vector>
 
 #include "core/data/map.hpp"
+#include "core/optimize/bundle_adjuster.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -14,6 +16,19 @@ namespace blindnav::slam {
 // of outlier observations removed.
 int bundle_adjust_keyframes(const SlamContext& context, data::Map& map, const std::set<data::KeyframeId>& active,
                             data::KeyframeId gauge, int iterations);
+
+// The same in three steps, so that the solve (the slow part) runs without the map's lock while
+// tracking goes on: prepare and apply under the lock, solve outside it. apply skips keyframes and
+// points culled in between.
+struct PreparedBundle {
+    optimize::BaProblem problem;
+    std::vector<data::KeyframeId> cameras;
+    std::vector<data::PointId> points;
+};
+PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map, const std::set<data::KeyframeId>& active,
+                              data::KeyframeId gauge);
+bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations);
+int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 
 void global_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations);
 

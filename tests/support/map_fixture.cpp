@@ -49,10 +49,17 @@ void build_fixture_map(data::Map& map, int keyframes, int points, unsigned seed)
                             0.0f, level);
             feature::Descriptor d = appearance[i];
             d[static_cast<std::size_t>(k % 4)] ^= (1ull << (k * 7 % 64));  // a little per-view noise
-            seen[i].emplace_back(k, static_cast<int>(f.size()));
+            if (pc.z() > 8.0) continue;  // beyond what ORB would find
+            // Undistorted from the keypoint as stored (float), exactly as the map loader derives it.
             f.keypoints.push_back(kp);
-            f.undistorted.push_back(s.camera.undistorted_pixel({kp.pt.x, kp.pt.y}));
-            if ((f.undistorted.back() - ideal).norm() > 0.01) continue;  // the camera model must agree
+            const cv::Point2f& stored = f.keypoints.back().pt;
+            const Eigen::Vector2d undistorted = s.camera.undistorted_pixel(Eigen::Vector2d(stored.x, stored.y));
+            if ((undistorted - ideal).norm() > 0.01) {  // the camera model must agree
+                f.keypoints.pop_back();
+                continue;
+            }
+            seen[i].emplace_back(k, static_cast<int>(f.keypoints.size()) - 1);
+            f.undistorted.push_back(undistorted);
             f.descriptors.push_back(d);
         }
         kf_ids.push_back(map.add_keyframe(static_cast<std::uint64_t>(k * 5), Timestamp::from_ns(1'000'000'000LL + k * 166'666'667LL),
