@@ -8,6 +8,7 @@
 #include "core/geometry/ground_plane.hpp"
 #include "core/guidance/cue_policy.hpp"
 #include "core/guidance/guide.hpp"
+#include "core/guidance/obstacle_distance.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -155,6 +156,57 @@ TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
     const auto found = cues.update(6.0, guidance::PoseQuality::trusted, g, std::nullopt);
     ASSERT_TRUE(found.has_value());
     EXPECT_EQ(found->kind, guidance::CueKind::relocalized);
+}
+
+}  // namespace
+}  // namespace blindnav
+
+namespace blindnav {
+namespace {
+
+// Obstacle distance from where the box meets the floor, on ground-truth poses and the renderer's own
+// boxes of the boards: within 15 % of the true distance at 1-4 m (the bar), and boards placed
+// on the route are reported on the path while ahead.
+TEST(ObstacleDistance, FromTheBoxFootOnTheFloor) {
+    for (const char* route : {"straight", "L", "zigzag"}) {
+        sim::SceneSpec spec;
+        spec.name = route;
+        spec.route = sim::named_route(route);
+        spec.seed = 3;
+        sim::Simulation sim(spec, {}, sim::PhotoLibrary{});
+        std::vector<Eigen::Vector2d> centres;
+        for (const auto& s : sim.samples(sim::Pass::record)) centres.push_back(geometry::to_ground(s.camera_to_world.translation()));
+        const guidance::Route r(centres);
+        const auto frame = guidance::GroundFrame::world_y_up();
+        const camera::PinholeCamera cam = sim.camera().pinhole();
+        int checked = 0, within = 0, on_route_ahead = 0, said_on_path = 0;
+        double worst = 0;
+        for (std::size_t i = 0; i < sim.frame_count(sim::Pass::navigate); i += 3) {
+            const sim::RenderedFrame f = sim.frame(sim::Pass::navigate, i);
+            for (const auto& o : f.label.obstacles) {
+                const cv::Rect& b = o.box;
+                const bool whole = b.x > 1 && b.y > 1 && b.x + b.width < cam.width() - 1 && b.y + b.height < cam.height() - 3;
+                if (!whole || o.distance_m < 1.0 || o.distance_m > 4.0 || o.visible_pixels < 1500) continue;
+                const auto e = guidance::estimate_obstacle(frame, cam, f.camera_to_world, {double(b.x), double(b.y), double(b.width), double(b.height)}, r,
+                                                           f.label.route_s);
+                ASSERT_TRUE(e.has_value());
+                ++checked;
+                const double rel = std::abs(e->distance_m - o.distance_m) / o.distance_m;
+                worst = std::max(worst, rel);
+                within += rel <= 0.15;
+                const auto& board = sim.obstacles()[static_cast<std::size_t>(o.obstacle)];
+                if (board.on_route && f.label.lateral_m < 0.3) {
+                    ++on_route_ahead;
+                    said_on_path += e->on_path;
+                }
+            }
+        }
+        std::cerr << route << ": " << within << "/" << checked << " obstacle distances within 15 % (worst " << 100 * worst << " %), "
+                  << said_on_path << "/" << on_route_ahead << " on-route boards said on the path\n";
+        ASSERT_GT(checked, 0) << route;
+        EXPECT_EQ(within, checked) << route;
+        EXPECT_EQ(said_on_path, on_route_ahead) << route;
+    }
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "core/detect/detector.hpp"
 #include "core/io/image_sequence.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/model_paths.hpp"
 #include "tools/cli/progress.hpp"
 
 namespace blindnav::cli {
@@ -28,25 +29,6 @@ struct DetectArgs {
     int threads = 1;
     bool all_classes = false;
 };
-
-std::string default_manifest() {
-    for (const char* p : {"models/manifest.json", "../models/manifest.json"}) {
-        if (std::filesystem::exists(p)) return p;
-    }
-    return BLINDNAV_SOURCE_DIR "/models/manifest.json";
-}
-
-// --model is a manifest name (looked up in $BLINDNAV_MODELS, then ../shared/models) or a folder
-// whose name is a manifest name.
-std::pair<std::string, std::string> resolve_model(const std::string& model) {
-    namespace fs = std::filesystem;
-    if (fs::is_directory(model)) return {fs::path(model).lexically_normal().filename().string(), model};
-    for (const std::string& base : {std::string(std::getenv("BLINDNAV_MODELS") ? std::getenv("BLINDNAV_MODELS") : ""), std::string("../shared/models"),
-                                   std::string(BLINDNAV_SOURCE_DIR "/../shared/models")}) {
-        if (!base.empty() && fs::is_directory(fs::path(base) / model)) return {model, (fs::path(base) / model).string()};
-    }
-    throw Error("model '" + model + "' not found: give its folder, or set BLINDNAV_MODELS to the folder holding it");
-}
 
 nlohmann::json to_json(const std::vector<detect::Detection>& ds) {
     nlohmann::json out = nlohmann::json::array();

@@ -14,12 +14,15 @@
 #include "core/camera/camera_settings.hpp"
 #include "core/common/error.hpp"
 #include "core/guidance/cue_policy.hpp"
+#include "core/detect/detector.hpp"
 #include "core/guidance/guide.hpp"
+#include "core/guidance/obstacle_distance.hpp"
 #include "core/io/image_sequence.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
 #include "core/slam/localizer.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/model_paths.hpp"
 #include "tools/cli/progress.hpp"
 
 namespace blindnav::cli {
@@ -28,6 +31,8 @@ namespace {
 struct NavigateArgs {
     std::string camera, map, images, events_out, detector = "none", method = "heading";
     double eye_height = 1.6;
+    double warn_m = 2.5;
+    int detect_every = 3;
     double fps = 0;
     bool reverse = false;
 };
@@ -42,7 +47,16 @@ guidance::PoseQuality quality_of(slam::LocalizationState s) {
 }
 
 void run(const NavigateArgs& a) {
-    if (a.detector != "none") throw Error("--detector: only 'none' is available in this build (the detector is not wired in yet)");
+    if (a.detect_every < 1 || a.detect_every > 30) throw Error("--detect-every must be in [1, 30] frames");
+    std::unique_ptr<detect::Detector> detector;
+    if (a.detector != "none") {
+        const auto [name, dir] = resolve_model(a.detector);
+        const auto manifest = detect::load_manifest(default_manifest());
+        detect::DetectorOptions options;
+        options.classes = detect::walker_classes();
+        detector = std::make_unique<detect::Detector>(detect::find_model(manifest, name), dir, options);
+        std::cerr << "navigate: obstacle detector " << name << ", every " << a.detect_every << " frames\n";
+    }
     if (!(a.eye_height > 0.5 && a.eye_height < 2.5)) throw Error("--eye-height must be between 0.5 and 2.5 metres");
     const camera::CameraSettings camera_settings = camera::load_camera_settings(a.camera);
     const mapfile::RouteMap route_map = mapfile::load(a.map);
@@ -88,7 +102,25 @@ void run(const NavigateArgs& a) {
         const guidance::PoseQuality q = quality_of(r.state);
         const Eigen::Isometry3d camera_to_world = r.world_to_camera.inverse();
         const guidance::Guidance g = guide.update(camera_to_world, q);
-        const auto cue = cues.update(img->t, q, g, std::nullopt);
+        // Obstacles: detected on every few frames (a bounded rate), placed by where they meet the floor.
+        nlohmann::json obstacles = nlohmann::json::array();
+        std::optional<guidance::ObstacleWarning> warning;
+        if (detector && g.valid && frames % static_cast<std::size_t>(a.detect_every) == 0) {
+            for (const auto& d : detector->detect(img->grey)) {
+                const guidance::ImageBox box{d.box.x, d.box.y, d.box.width, d.box.height};
+                const auto e = guidance::estimate_obstacle(*frame, settings.camera, camera_to_world, box, guide.route(), g.route_s);
+                nlohmann::json o{{"class", d.label}, {"score", d.score}, {"box", {d.box.x, d.box.y, d.box.width, d.box.height}}};
+                if (e) {
+                    o["distance_m"] = e->distance_m;
+                    o["on_path"] = e->on_path;
+                    if (e->on_path && e->distance_m < a.warn_m && (!warning || e->distance_m < warning->distance_m)) {
+                        warning = guidance::ObstacleWarning{d.label, e->distance_m};
+                    }
+                }
+                obstacles.push_back(o);
+            }
+        }
+        const auto cue = cues.update(img->t, q, g, warning);
         ++frames;
         trusted += q == guidance::PoseQuality::trusted;
         arrived = arrived || g.arrived;
@@ -111,7 +143,7 @@ void run(const NavigateArgs& a) {
                 f["next_step"] = "unknown";
                 f["reason"] = r.reason;
             }
-            f["obstacles"] = nlohmann::json::array();
+            f["obstacles"] = obstacles;
             events << f.dump() << "\n";
         }
         if (cue) {
@@ -152,7 +184,9 @@ void add_navigate_command(CLI::App& app) {
     cmd->add_option("--images", a->images, "image sequence (TUM, KITTI, EuRoC, folder or video)")->required();
     cmd->add_option("--events-out", a->events_out, "per-frame guidance and cues, JSON lines");
     cmd->add_option("--eye-height", a->eye_height, "camera height above the floor, metres (scales the map)");
-    cmd->add_option("--detector", a->detector, "obstacle detector model, or none");
+    cmd->add_option("--detector", a->detector, "obstacle detector: manifest model name or folder, or none");
+    cmd->add_option("--warn-distance", a->warn_m, "warn of obstacles on the path nearer than this, metres");
+    cmd->add_option("--detect-every", a->detect_every, "run the detector on every N-th frame");
     cmd->add_option("--method", a->method, "next-step method: heading (default) or paper")->check(CLI::IsMember({"heading", "paper"}));
     cmd->add_flag("--reverse", a->reverse, "walk the route backwards");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");

@@ -1,0 +1,39 @@
+#pragma once
+// How far away a detected obstacle stands, and whether it is on the path ahead. The distance comes
+// from where the box meets the floor: the ray through the middle of the box's bottom edge, cut with
+// the map's floor plane (people, chairs, bicycles, dogs stand on it). It needs the floor and scale
+// of the ground frame, nothing the detector does not give. (Map points inside the box are the
+// fallback the issue names; obstacles are usually not in the map, which was recorded without them.)
+
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "core/camera/pinhole_camera.hpp"
+#include "core/guidance/ground_frame.hpp"
+#include "core/guidance/route.hpp"
+
+namespace blindnav::guidance {
+
+struct ImageBox {
+    double x = 0, y = 0, width = 0, height = 0;  // pixels of the (distorted) camera image
+};
+
+struct ObstacleEstimate {
+    double distance_m = 0;                          // horizontal, from the camera
+    Eigen::Vector2d ground = Eigen::Vector2d::Zero();  // where it stands, ground metres
+    bool on_path = false;                           // within the path's half width, ahead of the user
+};
+
+struct ObstacleOptions {
+    double path_half_width_m = 0.6;
+    double max_distance_m = 15;  // a floor point further than this is too unsure to use
+};
+
+// Nothing when the box's bottom edge lies at or above the horizon (no floor point) or the box is
+// cut by the image's lower border (its foot is not in view).
+std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame, const camera::PinholeCamera& camera,
+                                                  const Eigen::Isometry3d& camera_to_world, const ImageBox& box, const Route& route,
+                                                  double user_route_s, const ObstacleOptions& options = {});
+
+}  // namespace blindnav::guidance
