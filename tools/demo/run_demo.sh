@@ -20,6 +20,9 @@ echo "== 3/4 verifying the map with the user's walk"
 "$exe" verify --camera "$out/$route/navigate/camera.yaml" --map "$out/$route.map" --images "$out/$route/navigate" \
     --traj-out "$out/verify_traj.txt"
 echo "== 4/4 guiding the user's walk"
+detector=none
+# The obstacle detector joins when the shared models are there (they are never in git).
+if [ -d "$(dirname "$0")/../../../shared/models/yolo-fastest-1.1-xl" ] || [ -n "${BLINDNAV_MODELS:-}" ]; then detector=yolo-fastest-1.1-xl; fi
 "$exe" navigate --camera "$out/$route/navigate/camera.yaml" --map "$out/$route.map" --images "$out/$route/navigate" \
-    --events-out "$out/events.jsonl"
+    --events-out "$out/events.jsonl" --detector "$detector"
 echo "demo: done; files in $out (events.jsonl: per-frame guidance and cues; record_top.png: the map against the truth)"
