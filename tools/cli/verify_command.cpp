@@ -131,7 +131,11 @@ void run(const VerifyArgs& a) {
     } else {
         std::cerr << "verify: the map is NOT good enough for guidance:\n";
         for (const auto& p : problems) std::cerr << "  - " << p << "\n";
-        std::cerr << "  record the route again (steady walk, good light, textured surroundings)\n";
+        if (first_fix < 0) {
+            std::cerr << "  check that the walk is on this map's route; if it is, record the route again\n";
+        } else {
+            std::cerr << "  record the route again (steady walk, good light, textured surroundings)\n";
+        }
     }
     nlohmann::ordered_json j;
     j["frames"] = frames;
