@@ -69,6 +69,12 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     LocalizationResult r;
     const bool had_pose = last_.has_value();
     bool tracked = had_pose && track(frame, r);
+    const bool slowed = !had_pose && failed_searches_ >= options_.failures_before_slowing &&
+                        (failed_searches_ - options_.failures_before_slowing) % options_.search_stride != 0;
+    if (slowed) {
+        ++failed_searches_;
+        return finish(lose("place not recognized in the map"));
+    }
     if (!tracked || r.inliers < options_.min_inliers_localized) {
         // Not (well) tracked: ask place recognition, which can also replace a weak pose.
         Frame attempt = frame;
@@ -98,9 +104,11 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
             last_ = std::move(coast);
             return finish(c);
         }
+        ++failed_searches_;
         return finish(lose(had_pose ? "lost the map: no mapped place in view" : "place not recognized in the map"));
     }
     dead_reckoning_ = 0;
+    failed_searches_ = 0;
     if (had_pose && !r.relocalized) velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
     if (r.relocalized) velocity_.reset();
     r.world_to_camera = frame.world_to_camera;

@@ -44,6 +44,10 @@ struct LocalizerOptions {
     int min_features = 150;             // fewer: "no texture"
     double min_mean_intensity = 12;     // darker: "too dark"
     int max_dead_reckoning_frames = 10; // a third of a second at 30 fps, then lost
+    // After this many failed place recognitions in a row, try only every `search_stride`-th frame
+    // (a place query costs several tracking frames; a walker who is lost is told so meanwhile).
+    int failures_before_slowing = 15;
+    int search_stride = 3;
 };
 
 class Localizer {
@@ -73,6 +77,7 @@ private:
     data::KeyframeId reference_ = data::kNone;
     bool unconfirmed_ = false;  // relocalized on the previous frame
     int dead_reckoning_ = 0;
+    int failed_searches_ = 0;
     std::uint64_t index_ = 0;
 };
 
