@@ -16,7 +16,7 @@ namespace blindnav::camera {
 namespace {
 
 class Reader {
-public:
+  public:
     Reader(const cv::FileStorage& fs, std::string path) : fs_(fs), path_(std::move(path)) {}
 
     bool has(const std::string& key) const { return !fs_[key].empty() && !fs_[key].isNone(); }
@@ -72,7 +72,7 @@ public:
         throw Error(path_ + ": " + key + " " + what);
     }
 
-private:
+  private:
     const cv::FileStorage& fs_;
     std::string path_;
 };
@@ -119,7 +119,8 @@ CameraSettings read_opencv_calibration(const Reader& r, const std::string& path)
         }
         for (int i = 5; i < n; ++i) {
             if (dc.at<double>(0, i) != 0) {
-                r.fail("distortion_coefficients", "uses the rational/thin-prism model, which is not supported");
+                r.fail("distortion_coefficients",
+                       "uses the rational/thin-prism model, which is not supported");
             }
         }
         d.k1 = dc.at<double>(0, 0);
@@ -145,7 +146,8 @@ void validate(const CameraSettings& s, const std::string& origin) {
         fail("image size " + std::to_string(c.width()) + "x" + std::to_string(c.height()) + " is not valid");
     }
     if (!(c.fx() > 0) || !(c.fy() > 0)) {
-        fail("focal length must be positive (fx=" + std::to_string(c.fx()) + ", fy=" + std::to_string(c.fy()) + ")");
+        fail("focal length must be positive (fx=" + std::to_string(c.fx()) +
+             ", fy=" + std::to_string(c.fy()) + ")");
     }
     if (!(c.cx() >= 0 && c.cx() < c.width() && c.cy() >= 0 && c.cy() < c.height())) {
         std::ostringstream m;
@@ -191,7 +193,8 @@ CameraSettings load_camera_settings(const std::string& path) {
     } else if (reader.has("Camera.fx") || reader.has("Camera1.fx") || reader.has("Camera.type")) {
         s = read_orbslam(reader, path);
     } else {
-        reader.fail("Camera.fx", "is missing (expected ORB-SLAM keys Camera.fx/Camera1.fx or OpenCV's camera_matrix)");
+        reader.fail("Camera.fx",
+                    "is missing (expected ORB-SLAM keys Camera.fx/Camera1.fx or OpenCV's camera_matrix)");
     }
     validate(s, path);
     return s;
@@ -209,10 +212,12 @@ void save_camera_settings(const CameraSettings& s, const std::string& path) {
         << "# Camera settings (ORB-SLAM2 form), written by blindnav.\n"
         << "Camera.type: \"PinHole\"\n"
         << "Camera.fx: " << c.fx() << "\nCamera.fy: " << c.fy() << "\nCamera.cx: " << c.cx()
-        << "\nCamera.cy: " << c.cy() << "\nCamera.k1: " << d.k1 << "\nCamera.k2: " << d.k2 << "\nCamera.p1: " << d.p1
-        << "\nCamera.p2: " << d.p2 << "\nCamera.k3: " << d.k3 << "\nCamera.width: " << c.width()
-        << "\nCamera.height: " << c.height() << "\nCamera.fps: " << s.fps << "\nCamera.RGB: 1\n"
-        << "ORBextractor.nFeatures: " << s.orb.n_features << "\nORBextractor.scaleFactor: " << s.orb.scale_factor
+        << "\nCamera.cy: " << c.cy() << "\nCamera.k1: " << d.k1 << "\nCamera.k2: " << d.k2
+        << "\nCamera.p1: " << d.p1 << "\nCamera.p2: " << d.p2 << "\nCamera.k3: " << d.k3
+        << "\nCamera.width: " << c.width() << "\nCamera.height: " << c.height() << "\nCamera.fps: " << s.fps
+        << "\nCamera.RGB: 1\n"
+        << "ORBextractor.nFeatures: " << s.orb.n_features
+        << "\nORBextractor.scaleFactor: " << s.orb.scale_factor
         << "\nORBextractor.nLevels: " << s.orb.n_levels << "\nORBextractor.iniThFAST: " << s.orb.ini_th_fast
         << "\nORBextractor.minThFAST: " << s.orb.min_th_fast << "\n";
     if (!out) {

@@ -46,8 +46,9 @@ Eigen::Vector2d PinholeCamera::undistort_pixel(const Eigen::Vector2d& pixel) con
         const double radial = 1 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
         const double dr = d.k1 + r2 * (2 * d.k2 + 3 * d.k3 * r2);  // d radial / d r2
         Eigen::Matrix2d jacobian;
-        jacobian << radial + 2 * u * u * dr + 2 * d.p1 * v + 6 * d.p2 * u, 2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v,
-            2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v, radial + 2 * v * v * dr + 6 * d.p1 * v + 2 * d.p2 * u;
+        jacobian << radial + 2 * u * u * dr + 2 * d.p1 * v + 6 * d.p2 * u,
+            2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v, 2 * u * v * dr + 2 * d.p1 * u + 2 * d.p2 * v,
+            radial + 2 * v * v * dr + 6 * d.p1 * v + 2 * d.p2 * u;
         x -= jacobian.inverse() * err;
     }
     return x;

@@ -12,7 +12,7 @@ struct Distortion {
 };
 
 class PinholeCamera {
-public:
+  public:
     PinholeCamera() = default;
     PinholeCamera(double fx, double fy, double cx, double cy, int width, int height, Distortion d = {});
 
@@ -39,7 +39,7 @@ public:
                pixel.y() < height_ - border;
     }
 
-private:
+  private:
     double fx_ = 1, fy_ = 1, cx_ = 0, cy_ = 0;
     int width_ = 0, height_ = 0;
     Distortion distortion_;

@@ -11,10 +11,10 @@
 namespace blindnav {
 
 struct Frame {
-    std::uint64_t index = 0;   // position in the capture stream, counting dropped frames too
-    Timestamp stamp;           // capture time (driver stamp, or sequence time on replay)
-    Timestamp received;        // when the capture stage got it: the start of the latency budget
-    cv::Mat grey;              // CV_8UC1
+    std::uint64_t index = 0;  // position in the capture stream, counting dropped frames too
+    Timestamp stamp;          // capture time (driver stamp, or sequence time on replay)
+    Timestamp received;       // when the capture stage got it: the start of the latency budget
+    cv::Mat grey;             // CV_8UC1
 };
 
 }  // namespace blindnav

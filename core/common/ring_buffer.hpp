@@ -29,7 +29,7 @@ enum class Overflow { reject, drop_oldest };
 
 template <typename T>
 class RingBuffer {
-public:
+  public:
     RingBuffer(std::size_t capacity, Overflow policy)
         : mask_(capacity - 1), policy_(policy), slots_(std::make_unique<Slot[]>(capacity)) {
         if (capacity < 2 || !std::has_single_bit(capacity)) {
@@ -94,7 +94,7 @@ public:
         return head > tail ? static_cast<std::size_t>(head - tail) : 0;
     }
 
-private:
+  private:
     struct Slot {
         std::atomic<std::uint64_t> sequence{0};
         T value{};

@@ -10,11 +10,13 @@
 namespace blindnav {
 
 class Timestamp {
-public:
+  public:
     constexpr Timestamp() = default;
 
     static constexpr Timestamp from_ns(std::int64_t ns) { return Timestamp(ns); }
-    static Timestamp from_seconds(double s) { return Timestamp(static_cast<std::int64_t>(std::llround(s * 1e9))); }
+    static Timestamp from_seconds(double s) {
+        return Timestamp(static_cast<std::int64_t>(std::llround(s * 1e9)));
+    }
     static Timestamp now_monotonic() {
         const auto since = std::chrono::steady_clock::now().time_since_epoch();
         return Timestamp(std::chrono::duration_cast<std::chrono::nanoseconds>(since).count());
@@ -29,7 +31,7 @@ public:
         return static_cast<double>(ns_ - other.ns_) * 1e-9;
     }
 
-private:
+  private:
     constexpr explicit Timestamp(std::int64_t ns) : ns_(ns) {}
     std::int64_t ns_ = 0;
 };

@@ -16,8 +16,10 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
       width_(width),
       height_(height) {
     // A programming error, not bad input: the feature arrays are filled together.
-    if (features_.undistorted.size() != features_.size() || features_.descriptors.size() != features_.size()) {
-        throw std::logic_error("keyframe features: keypoints, undistorted positions and descriptors differ in number");
+    if (features_.undistorted.size() != features_.size() ||
+        features_.descriptors.size() != features_.size()) {
+        throw std::logic_error(
+            "keyframe features: keypoints, undistorted positions and descriptors differ in number");
     }
     grid_ = feature::FeatureGrid(features_, width, height);
 }
@@ -40,17 +42,22 @@ void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
 }
 
 int Keyframe::tracked_points() const {
-    return static_cast<int>(std::count_if(points_.begin(), points_.end(), [](PointId p) { return p != kNone; }));
+    return static_cast<int>(
+        std::count_if(points_.begin(), points_.end(), [](PointId p) { return p != kNone; }));
 }
 
 std::vector<KeyframeId> Keyframe::best_covisible(std::size_t n, int min_weight) const {
     std::vector<std::pair<int, KeyframeId>> ranked;
     for (const auto& [id, w] : covisibility_) {
-        if (w >= min_weight) ranked.emplace_back(w, id);
+        if (w >= min_weight)
+            ranked.emplace_back(w, id);
     }
-    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+    std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+        return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
     std::vector<KeyframeId> out;
-    for (std::size_t i = 0; i < ranked.size() && i < n; ++i) out.push_back(ranked[i].second);
+    for (std::size_t i = 0; i < ranked.size() && i < n; ++i)
+        out.push_back(ranked[i].second);
     return out;
 }
 

@@ -15,7 +15,7 @@
 namespace blindnav::data {
 
 class Keyframe {
-public:
+  public:
     Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
              Eigen::Isometry3d world_to_camera, int width, int height);
     Keyframe(const Keyframe&) = delete;
@@ -49,7 +49,7 @@ public:
     bool bad() const { return bad_; }
     void set_bad() { bad_ = true; }
 
-private:
+  private:
     KeyframeId id_;
     std::uint64_t frame_index_;
     Timestamp stamp_;

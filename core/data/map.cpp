@@ -7,7 +7,8 @@ namespace blindnav::data {
 Keyframe& Map::add_keyframe(std::uint64_t frame_index, Timestamp stamp, feature::Features features,
                             const Eigen::Isometry3d& world_to_camera, int width, int height) {
     const KeyframeId id = next_keyframe_++;
-    auto kf = std::make_unique<Keyframe>(id, frame_index, stamp, std::move(features), world_to_camera, width, height);
+    auto kf = std::make_unique<Keyframe>(id, frame_index, stamp, std::move(features), world_to_camera, width,
+                                         height);
     Keyframe& ref = *kf;
     keyframes_.emplace(id, std::move(kf));
     order_.push_back(id);
@@ -22,9 +23,11 @@ MapPoint& Map::add_point(const Eigen::Vector3d& position, KeyframeId first_keyfr
     return ref;
 }
 
-Keyframe& Map::restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
-                                const Eigen::Isometry3d& world_to_camera, int width, int height) {
-    auto kf = std::make_unique<Keyframe>(id, frame_index, stamp, std::move(features), world_to_camera, width, height);
+Keyframe& Map::restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp,
+                                feature::Features features, const Eigen::Isometry3d& world_to_camera,
+                                int width, int height) {
+    auto kf = std::make_unique<Keyframe>(id, frame_index, stamp, std::move(features), world_to_camera, width,
+                                         height);
     Keyframe& ref = *kf;
     keyframes_[id] = std::move(kf);
     next_keyframe_ = std::max(next_keyframe_, id + 1);
@@ -59,14 +62,16 @@ const MapPoint* Map::point(PointId id) const {
 void Map::associate(KeyframeId kf_id, std::size_t feature, PointId p_id) {
     Keyframe* kf = keyframe(kf_id);
     MapPoint* p = point(p_id);
-    if (kf == nullptr || p == nullptr || feature >= kf->features().size()) return;
+    if (kf == nullptr || p == nullptr || feature >= kf->features().size())
+        return;
     // A point is seen at most once per keyframe.
     const auto& obs = p->observations();
     if (auto it = obs.find(kf_id); it != obs.end() && it->second != static_cast<int>(feature)) {
         return;
     }
     if (const PointId old = kf->point(feature); old != kNone && old != p_id) {
-        if (MapPoint* o = point(old)) o->erase_observation(kf_id);
+        if (MapPoint* o = point(old))
+            o->erase_observation(kf_id);
     }
     kf->set_point(feature, p_id);
     p->add_observation(kf_id, static_cast<int>(feature));
@@ -75,21 +80,25 @@ void Map::associate(KeyframeId kf_id, std::size_t feature, PointId p_id) {
 void Map::erase_observation(KeyframeId kf_id, PointId p_id) {
     MapPoint* p = point(p_id);
     Keyframe* kf = keyframe(kf_id);
-    if (p == nullptr) return;
+    if (p == nullptr)
+        return;
     if (kf != nullptr) {
         if (auto it = p->observations().find(kf_id); it != p->observations().end()) {
             kf->set_point(static_cast<std::size_t>(it->second), kNone);
         }
     }
     p->erase_observation(kf_id);
-    if (p->observation_count() < 2) erase_point(p_id);
+    if (p->observation_count() < 2)
+        erase_point(p_id);
 }
 
 void Map::erase_point(PointId p_id) {
     MapPoint* p = point(p_id);
-    if (p == nullptr) return;
+    if (p == nullptr)
+        return;
     for (const auto& [kf_id, feature] : p->observations()) {
-        if (Keyframe* kf = keyframe(kf_id); kf != nullptr && kf->point(static_cast<std::size_t>(feature)) == p_id) {
+        if (Keyframe* kf = keyframe(kf_id);
+            kf != nullptr && kf->point(static_cast<std::size_t>(feature)) == p_id) {
             kf->set_point(static_cast<std::size_t>(feature), kNone);
         }
     }
@@ -98,27 +107,33 @@ void Map::erase_point(PointId p_id) {
 
 void Map::erase_keyframe(KeyframeId kf_id) {
     Keyframe* kf = keyframe(kf_id);
-    if (kf == nullptr) return;
+    if (kf == nullptr)
+        return;
     std::vector<KeyframeId> neighbours;
-    for (const auto& [other, w] : kf->covisibility()) neighbours.push_back(other);
+    for (const auto& [other, w] : kf->covisibility())
+        neighbours.push_back(other);
     for (std::size_t i = 0; i < kf->points().size(); ++i) {
-        if (const PointId p = kf->point(i); p != kNone) erase_observation(kf_id, p);
+        if (const PointId p = kf->point(i); p != kNone)
+            erase_observation(kf_id, p);
     }
     keyframes_.erase(kf_id);
     order_.erase(std::remove(order_.begin(), order_.end(), kf_id), order_.end());
     for (KeyframeId n : neighbours) {
-        if (keyframe(n) != nullptr) update_covisibility(n);
+        if (keyframe(n) != nullptr)
+            update_covisibility(n);
     }
 }
 
 void Map::replace_point(PointId from, PointId to) {
     MapPoint* a = point(from);
     MapPoint* b = point(to);
-    if (a == nullptr || b == nullptr || from == to) return;
+    if (a == nullptr || b == nullptr || from == to)
+        return;
     const auto observations = a->observations();
     for (const auto& [kf_id, feature] : observations) {
         Keyframe* kf = keyframe(kf_id);
-        if (kf == nullptr) continue;
+        if (kf == nullptr)
+            continue;
         if (b->observations().count(kf_id) == 0) {
             kf->set_point(static_cast<std::size_t>(feature), to);
             b->add_observation(kf_id, feature);
@@ -133,26 +148,32 @@ void Map::replace_point(PointId from, PointId to) {
 
 void Map::update_point_appearance(PointId p_id, const std::vector<double>& level_scales) {
     MapPoint* p = point(p_id);
-    if (p == nullptr || p->observations().empty()) return;
+    if (p == nullptr || p->observations().empty())
+        return;
     std::vector<feature::Descriptor> descs;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     const Keyframe* reference = keyframe(p->first_keyframe());
     int reference_feature = -1;
     for (const auto& [kf_id, f] : p->observations()) {
         const Keyframe* kf = keyframe(kf_id);
-        if (kf == nullptr) continue;
+        if (kf == nullptr)
+            continue;
         descs.push_back(kf->features().descriptors[static_cast<std::size_t>(f)]);
         normal += (p->position() - kf->centre()).normalized();
-        if (reference == nullptr) reference = kf;
-        if (kf == reference) reference_feature = f;
+        if (reference == nullptr)
+            reference = kf;
+        if (kf == reference)
+            reference_feature = f;
     }
-    if (descs.empty()) return;
+    if (descs.empty())
+        return;
     // Medoid descriptor: least median distance to the others.
     std::size_t best = 0;
     int best_median = 1 << 30;
     for (std::size_t i = 0; i < descs.size(); ++i) {
         std::vector<int> d;
-        for (std::size_t j = 0; j < descs.size(); ++j) d.push_back(feature::hamming(descs[i], descs[j]));
+        for (std::size_t j = 0; j < descs.size(); ++j)
+            d.push_back(feature::hamming(descs[i], descs[j]));
         std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
         if (d[d.size() / 2] < best_median) {
             best_median = d[d.size() / 2];
@@ -172,14 +193,18 @@ void Map::update_point_appearance(PointId p_id, const std::vector<double>& level
 
 void Map::update_covisibility(KeyframeId kf_id) {
     Keyframe* kf = keyframe(kf_id);
-    if (kf == nullptr) return;
+    if (kf == nullptr)
+        return;
     std::map<KeyframeId, int> counts;
     for (PointId p_id : kf->points()) {
-        if (p_id == kNone) continue;
+        if (p_id == kNone)
+            continue;
         const MapPoint* p = point(p_id);
-        if (p == nullptr) continue;
+        if (p == nullptr)
+            continue;
         for (const auto& [other, f] : p->observations()) {
-            if (other != kf_id) ++counts[other];
+            if (other != kf_id)
+                ++counts[other];
         }
     }
     // Keep links of at least 15 shared points; if none, the strongest one (ORB-SLAM's rule).
@@ -191,9 +216,11 @@ void Map::update_covisibility(KeyframeId kf_id) {
             strongest_w = w;
             strongest = other;
         }
-        if (w >= 15) kept[other] = w;
+        if (w >= 15)
+            kept[other] = w;
     }
-    if (kept.empty() && strongest != kNone) kept[strongest] = strongest_w;
+    if (kept.empty() && strongest != kNone)
+        kept[strongest] = strongest_w;
     // Drop links that no longer hold, on the other side too.
     for (const auto& [other, w] : kf->covisibility()) {
         if (kept.count(other) == 0) {
@@ -218,21 +245,26 @@ void Map::drop_unmatched_features() {
     for (auto& [kf_id, kf] : keyframes_) {
         std::vector<std::size_t> keep;
         for (std::size_t i = 0; i < kf->points().size(); ++i) {
-            if (kf->point(i) != kNone) keep.push_back(i);
+            if (kf->point(i) != kNone)
+                keep.push_back(i);
         }
         for (std::size_t n = 0; n < keep.size(); ++n) {
-            if (MapPoint* p = point(kf->point(keep[n]))) p->add_observation(kf_id, static_cast<int>(n));
+            if (MapPoint* p = point(kf->point(keep[n])))
+                p->add_observation(kf_id, static_cast<int>(n));
         }
         kf->retain_features(keep);
     }
 }
 
-std::vector<KeyframeId> Map::keyframes_in_order() const { return order_; }
+std::vector<KeyframeId> Map::keyframes_in_order() const {
+    return order_;
+}
 
 std::vector<PointId> Map::point_ids() const {
     std::vector<PointId> out;
     out.reserve(points_.size());
-    for (const auto& [id, p] : points_) out.push_back(id);
+    for (const auto& [id, p] : points_)
+        out.push_back(id);
     std::sort(out.begin(), out.end());
     return out;
 }

@@ -14,7 +14,7 @@
 namespace blindnav::data {
 
 class Map {
-public:
+  public:
     std::unique_lock<std::mutex> lock() const { return std::unique_lock<std::mutex>(mutex_); }
 
     Keyframe& add_keyframe(std::uint64_t frame_index, Timestamp stamp, feature::Features features,
@@ -23,8 +23,9 @@ public:
 
     // Re-creating a stored map: objects keep their ids (which must be unused); the links are set
     // by the loader, which validates them first.
-    Keyframe& restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, feature::Features features,
-                               const Eigen::Isometry3d& world_to_camera, int width, int height);
+    Keyframe& restore_keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp,
+                               feature::Features features, const Eigen::Isometry3d& world_to_camera,
+                               int width, int height);
     MapPoint& restore_point(PointId id, const Eigen::Vector3d& position, KeyframeId first_keyframe);
     void restore_order(std::vector<KeyframeId> order) { order_ = std::move(order); }
 
@@ -58,7 +59,7 @@ public:
     std::vector<KeyframeId> keyframes_in_order() const;
     std::vector<PointId> point_ids() const;
 
-private:
+  private:
     mutable std::mutex mutex_;
     std::unordered_map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
     std::unordered_map<PointId, std::unique_ptr<MapPoint>> points_;

@@ -12,7 +12,7 @@
 namespace blindnav::data {
 
 class MapPoint {
-public:
+  public:
     MapPoint(PointId id, const Eigen::Vector3d& position, KeyframeId first_keyframe)
         : id_(id), position_(position), first_keyframe_(first_keyframe) {}
 
@@ -53,7 +53,7 @@ public:
     bool bad() const { return bad_; }
     void set_bad() { bad_ = true; }
 
-private:
+  private:
     PointId id_;
     Eigen::Vector3d position_;
     KeyframeId first_keyframe_;

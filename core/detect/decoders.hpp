@@ -30,7 +30,8 @@ struct RawBox {
 };
 
 // Candidates above `score_threshold`, best class per row. `input` is the network's input size.
-std::vector<RawBox> decode(OutputLayout layout, const std::vector<cv::Mat>& outputs, cv::Size input, float score_threshold);
+std::vector<RawBox> decode(OutputLayout layout, const std::vector<cv::Mat>& outputs, cv::Size input,
+                           float score_threshold);
 
 // Class-aware non-maximum suppression (boxes of different classes never suppress each other).
 std::vector<RawBox> non_maximum_suppression(const std::vector<RawBox>& boxes, float iou_threshold);

@@ -10,8 +10,8 @@ namespace blindnav::detect {
 struct Detection {
     int class_id = 0;
     std::string label;
-    float score = 0;     // objectness x class probability
-    cv::Rect2f box;      // x, y, width, height in image pixels
+    float score = 0;  // objectness x class probability
+    cv::Rect2f box;   // x, y, width, height in image pixels
 };
 
 }  // namespace blindnav::detect

@@ -24,7 +24,7 @@ struct DetectorOptions {
 };
 
 class Detector {
-public:
+  public:
     // Verifies the files' checksums first; throws blindnav::Error on any problem.
     Detector(const ModelEntry& entry, const std::string& dir, DetectorOptions options = {});
 
@@ -33,7 +33,7 @@ public:
     const ModelEntry& entry() const { return entry_; }
     const std::vector<std::string>& labels() const { return labels_; }
 
-private:
+  private:
     ModelEntry entry_;
     DetectorOptions options_;
     cv::dnn::Net net_;

@@ -22,7 +22,7 @@ struct ModelEntry {
     std::string format;                      // darknet | onnx
     std::map<std::string, ModelFile> files;  // role (config, weights, model, names) -> file
     int input_width = 0, input_height = 0;
-    bool swap_rb = false;                    // true: the network wants RGB
+    bool swap_rb = false;  // true: the network wants RGB
     double scale = 1.0;
     ResizeMode resize = ResizeMode::stretch;
     int pad = 114;

@@ -9,17 +9,23 @@
 namespace blindnav::eval {
 
 AlignMode parse_align_mode(const char* name) {
-    if (std::strcmp(name, "none") == 0) return AlignMode::none;
-    if (std::strcmp(name, "se3") == 0) return AlignMode::se3;
-    if (std::strcmp(name, "sim3") == 0) return AlignMode::sim3;
+    if (std::strcmp(name, "none") == 0)
+        return AlignMode::none;
+    if (std::strcmp(name, "se3") == 0)
+        return AlignMode::se3;
+    if (std::strcmp(name, "sim3") == 0)
+        return AlignMode::sim3;
     throw Error(std::string("unknown alignment \"") + name + "\" (none, se3, sim3)");
 }
 
 const char* to_string(AlignMode mode) {
     switch (mode) {
-        case AlignMode::none: return "none";
-        case AlignMode::se3: return "se3";
-        case AlignMode::sim3: return "sim3";
+        case AlignMode::none:
+            return "none";
+        case AlignMode::se3:
+            return "se3";
+        case AlignMode::sim3:
+            return "sim3";
     }
     return "?";
 }

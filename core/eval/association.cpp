@@ -9,7 +9,8 @@ namespace blindnav::eval {
 std::vector<Association> associate(const io::Trajectory& gt, const io::Trajectory& est, double max_dt) {
     std::vector<std::size_t> gt_order(gt.size());
     std::iota(gt_order.begin(), gt_order.end(), 0);
-    std::sort(gt_order.begin(), gt_order.end(), [&](std::size_t a, std::size_t b) { return gt[a].t < gt[b].t; });
+    std::sort(gt_order.begin(), gt_order.end(),
+              [&](std::size_t a, std::size_t b) { return gt[a].t < gt[b].t; });
 
     struct Candidate {
         double dt;
@@ -37,7 +38,8 @@ std::vector<Association> associate(const io::Trajectory& gt, const io::Trajector
             out.push_back({c.gt, c.est});
         }
     }
-    std::sort(out.begin(), out.end(), [&](const Association& a, const Association& b) { return gt[a.gt].t < gt[b.gt].t; });
+    std::sort(out.begin(), out.end(),
+              [&](const Association& a, const Association& b) { return gt[a.gt].t < gt[b.gt].t; });
     return out;
 }
 

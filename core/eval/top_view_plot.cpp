@@ -12,17 +12,20 @@
 
 namespace blindnav::eval {
 
-void plot_top_view(const std::vector<PlotSeries>& series, const std::string& title, const std::string& png_path) {
+void plot_top_view(const std::vector<PlotSeries>& series, const std::string& title,
+                   const std::string& png_path) {
     if (series.empty() || series.front().positions.size() < 2) {
         throw Error(png_path + ": nothing to plot");
     }
     // Principal axes of the first series.
     const auto& ref = series.front().positions;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : ref) mean += p;
+    for (const auto& p : ref)
+        mean += p;
     mean /= static_cast<double>(ref.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : ref) cov += (p - mean) * (p - mean).transpose();
+    for (const auto& p : ref)
+        cov += (p - mean) * (p - mean).transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     const Eigen::Vector3d ax = eig.eigenvectors().col(2), ay = eig.eigenvectors().col(1);
 
@@ -47,12 +50,15 @@ void plot_top_view(const std::vector<PlotSeries>& series, const std::string& tit
     int legend_y = 50;
     for (const auto& s : series) {
         std::vector<cv::Point> pts;
-        for (const auto& p : s.positions) pts.push_back(to_px(p));
+        for (const auto& p : s.positions)
+            pts.push_back(to_px(p));
         const cv::Scalar colour(s.b, s.g, s.r);
         cv::polylines(img, pts, false, colour, 2, cv::LINE_AA);
-        if (!pts.empty()) cv::circle(img, pts.front(), 6, colour, 2, cv::LINE_AA);
+        if (!pts.empty())
+            cv::circle(img, pts.front(), 6, colour, 2, cv::LINE_AA);
         cv::line(img, {kSize - 220, legend_y}, {kSize - 180, legend_y}, colour, 3);
-        cv::putText(img, s.label, {kSize - 170, legend_y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colour, 1, cv::LINE_AA);
+        cv::putText(img, s.label, {kSize - 170, legend_y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.55, colour, 1,
+                    cv::LINE_AA);
         legend_y += 25;
     }
     // Scale bar: a round length near a fifth of the plot.
@@ -63,9 +69,10 @@ void plot_top_view(const std::vector<PlotSeries>& series, const std::string& tit
     cv::line(img, {kMargin, kSize - 25}, {kMargin + bar_px, kSize - 25}, cv::Scalar(0, 0, 0), 2);
     char text[64];
     std::snprintf(text, sizeof text, "%g m", bar);
-    cv::putText(img, text, {kMargin + bar_px + 8, kSize - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1,
+    cv::putText(img, text, {kMargin + bar_px + 8, kSize - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, title, {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
                 cv::LINE_AA);
-    cv::putText(img, title, {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     bool ok = false;
     try {
         ok = cv::imwrite(png_path, img);

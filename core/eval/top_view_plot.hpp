@@ -17,6 +17,7 @@ struct PlotSeries {
 };
 
 // Throws blindnav::Error when the image cannot be written.
-void plot_top_view(const std::vector<PlotSeries>& series, const std::string& title, const std::string& png_path);
+void plot_top_view(const std::vector<PlotSeries>& series, const std::string& title,
+                   const std::string& png_path);
 
 }  // namespace blindnav::eval

@@ -18,9 +18,9 @@ Matched match(const io::Trajectory& gt, const io::Trajectory& est, double max_dt
     Matched m;
     m.pairs = associate(gt, est, max_dt);
     if (m.pairs.size() < 3) {
-        throw Error("only " + std::to_string(m.pairs.size()) + " poses associate within " + std::to_string(max_dt) +
-                    " s (ground truth " + std::to_string(gt.size()) + ", estimate " + std::to_string(est.size()) +
-                    "): check the timestamps or --max-dt");
+        throw Error("only " + std::to_string(m.pairs.size()) + " poses associate within " +
+                    std::to_string(max_dt) + " s (ground truth " + std::to_string(gt.size()) + ", estimate " +
+                    std::to_string(est.size()) + "): check the timestamps or --max-dt");
     }
     for (const Association& a : m.pairs) {
         m.gt_positions.push_back(gt[a.gt].camera_to_world.translation());
@@ -55,7 +55,8 @@ ErrorStats summarize(const std::vector<double>& errors) {
     return s;
 }
 
-AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est, const AteOptions& options) {
+AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est,
+                                    const AteOptions& options) {
     const Matched m = match(gt, est, options.max_dt);
     AteResult r;
     r.pairs = m.pairs;
@@ -67,7 +68,8 @@ AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajecto
     return r;
 }
 
-RpeResult relative_pose_error(const io::Trajectory& gt, const io::Trajectory& est, const RpeOptions& options) {
+RpeResult relative_pose_error(const io::Trajectory& gt, const io::Trajectory& est,
+                              const RpeOptions& options) {
     if (!(options.delta > 0)) {
         throw Error("RPE delta must be positive");
     }
@@ -92,9 +94,9 @@ RpeResult relative_pose_error(const io::Trajectory& gt, const io::Trajectory& es
         if (options.unit == DeltaUnit::frames) {
             j = i + static_cast<std::size_t>(std::llround(options.delta));
         } else {
-            j = static_cast<std::size_t>(
-                std::lower_bound(travelled.begin() + static_cast<long>(i), travelled.end(), travelled[i] + options.delta) -
-                travelled.begin());
+            j = static_cast<std::size_t>(std::lower_bound(travelled.begin() + static_cast<long>(i),
+                                                          travelled.end(), travelled[i] + options.delta) -
+                                         travelled.begin());
         }
         if (j >= q.size()) {
             break;

@@ -36,7 +36,8 @@ struct AteResult {
 };
 
 // Throws blindnav::Error when fewer than 3 poses associate.
-AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est, const AteOptions& options);
+AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est,
+                                    const AteOptions& options);
 
 enum class DeltaUnit { frames, metres };
 

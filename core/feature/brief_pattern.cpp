@@ -2,20 +2,10 @@
 
 #include <cmath>
 
+#include "core/common/splitmix64.hpp"
+
 namespace blindnav::feature {
 namespace {
-
-// splitmix64: a tiny generator with the same output on every platform.
-struct SplitMix64 {
-    std::uint64_t state;
-    std::uint64_t next() {
-        std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-        return z ^ (z >> 31);
-    }
-    double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
 
 std::array<BriefPair, kBriefPairs> make_pattern() {
     SplitMix64 rng{20261213};

@@ -1,6 +1,6 @@
 #pragma once
-// Buckets of feature indices over the image (self-contained: no pointer to the features), for "which features lie within r pixels of here"
-// during matching by projection.
+// Buckets of feature indices over the image (self-contained: no pointer to the features), for "which features
+// lie within r pixels of here" during matching by projection.
 
 #include <vector>
 
@@ -11,7 +11,7 @@
 namespace blindnav::feature {
 
 class FeatureGrid {
-public:
+  public:
     FeatureGrid() = default;
     FeatureGrid(const Features& features, int width, int height);
 
@@ -19,7 +19,7 @@ public:
     // [min_level, max_level] (max_level < 0: any).
     std::vector<int> in_area(double x, double y, double radius, int min_level = 0, int max_level = -1) const;
 
-private:
+  private:
     static constexpr int kCols = 64, kRows = 48;
     // Copies of positions and levels: the grid stays valid when the features it indexes move.
     std::vector<Eigen::Vector2d> positions_;

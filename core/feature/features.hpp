@@ -20,8 +20,8 @@ inline int hamming(const Descriptor& a, const Descriptor& b) {
 }
 
 struct Features {
-    std::vector<cv::KeyPoint> keypoints;        // octave = pyramid level, angle in degrees
-    std::vector<Eigen::Vector2d> undistorted;   // ideal pinhole pixel coordinates
+    std::vector<cv::KeyPoint> keypoints;       // octave = pyramid level, angle in degrees
+    std::vector<Eigen::Vector2d> undistorted;  // ideal pinhole pixel coordinates
     std::vector<Descriptor> descriptors;
 
     std::size_t size() const { return keypoints.size(); }

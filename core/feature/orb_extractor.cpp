@@ -12,9 +12,9 @@
 namespace blindnav::feature {
 namespace {
 
-constexpr int kBorder = 16;         // keypoints keep this far from the level's edge
-constexpr int kOrientRadius = 15;   // intensity-centroid disk
-constexpr int kCell = 32;           // FAST detection cell (pixels of the level)
+constexpr int kBorder = 16;        // keypoints keep this far from the level's edge
+constexpr int kOrientRadius = 15;  // intensity-centroid disk
+constexpr int kCell = 32;          // FAST detection cell (pixels of the level)
 
 float orientation(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& extent) {
     // Intensity centroid over the disk, rows taken in symmetric pairs and integer sums (as ORB does):
@@ -22,7 +22,8 @@ float orientation(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& ex
     const std::uint8_t* centre = img.ptr<std::uint8_t>(cvRound(pt.y)) + cvRound(pt.x);
     const auto step = static_cast<std::ptrdiff_t>(img.step[0]);
     int m10 = 0, m01 = 0;
-    for (int dx = -kOrientRadius; dx <= kOrientRadius; ++dx) m10 += dx * centre[dx];
+    for (int dx = -kOrientRadius; dx <= kOrientRadius; ++dx)
+        m10 += dx * centre[dx];
     for (int dy = 1; dy <= kOrientRadius; ++dy) {
         const int e = extent[static_cast<std::size_t>(dy)];
         const std::uint8_t* below = centre + dy * step;
@@ -35,7 +36,8 @@ float orientation(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& ex
         }
         m01 += dy * row_difference;
     }
-    float angle = static_cast<float>(std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / CV_PI);
+    float angle =
+        static_cast<float>(std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / CV_PI);
     return angle < 0 ? angle + 360.f : angle;
 }
 
@@ -57,7 +59,8 @@ const RotatedPattern& rotated_pattern() {
                 const BriefPair& p = pattern[static_cast<std::size_t>(i)];
                 auto rx = [&](int x, int y) { return static_cast<std::int8_t>(cvRound(c * x - s * y)); };
                 auto ry = [&](int x, int y) { return static_cast<std::int8_t>(cvRound(s * x + c * y)); };
-                t[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)] = {rx(p.x1, p.y1), ry(p.x1, p.y1), rx(p.x2, p.y2), ry(p.x2, p.y2)};
+                t[static_cast<std::size_t>(b)][static_cast<std::size_t>(i)] = {
+                    rx(p.x1, p.y1), ry(p.x1, p.y1), rx(p.x2, p.y2), ry(p.x2, p.y2)};
             }
         }
         return t;
@@ -86,7 +89,8 @@ Descriptor describe(const cv::Mat& blurred, cv::Point2f pt, float angle_deg) {
 // Keeps `wanted` keypoints spread over the level: a grid of about `wanted` cells, each cell's
 // corners ranked by response; every cell gives its best before any gives its second.
 void keep_spread(std::vector<cv::KeyPoint>& kps, int wanted, cv::Size size) {
-    if (static_cast<int>(kps.size()) <= wanted) return;
+    if (static_cast<int>(kps.size()) <= wanted)
+        return;
     const double cell = std::max(8.0, std::sqrt(static_cast<double>(size.area()) / wanted));
     const int cols = std::max(1, static_cast<int>(std::ceil(size.width / cell)));
     const int rows = std::max(1, static_cast<int>(std::ceil(size.height / cell)));
@@ -104,19 +108,23 @@ void keep_spread(std::vector<cv::KeyPoint>& kps, int wanted, cv::Size size) {
         r[i] = {cy * cols + cx, 0, kps[i].response, i};
     }
     std::sort(r.begin(), r.end(), [](const Ranked& a, const Ranked& b) {
-        return a.cell < b.cell || (a.cell == b.cell && (a.response > b.response || (a.response == b.response && a.index < b.index)));
+        return a.cell < b.cell || (a.cell == b.cell && (a.response > b.response ||
+                                                        (a.response == b.response && a.index < b.index)));
     });
     for (std::size_t i = 1; i < r.size(); ++i) {
-        if (r[i].cell == r[i - 1].cell) r[i].rank = r[i - 1].rank + 1;
+        if (r[i].cell == r[i - 1].cell)
+            r[i].rank = r[i - 1].rank + 1;
     }
     auto better = [](const Ranked& a, const Ranked& b) {
-        return a.rank < b.rank || (a.rank == b.rank && (a.response > b.response || (a.response == b.response && a.index < b.index)));
+        return a.rank < b.rank || (a.rank == b.rank && (a.response > b.response ||
+                                                        (a.response == b.response && a.index < b.index)));
     };
     std::nth_element(r.begin(), r.begin() + wanted, r.end(), better);
     std::sort(r.begin(), r.begin() + wanted, better);
     std::vector<cv::KeyPoint> out;
     out.reserve(static_cast<std::size_t>(wanted));
-    for (int i = 0; i < wanted; ++i) out.push_back(kps[r[static_cast<std::size_t>(i)].index]);
+    for (int i = 0; i < wanted; ++i)
+        out.push_back(kps[r[static_cast<std::size_t>(i)].index]);
     kps.swap(out);
 }
 
@@ -129,7 +137,8 @@ OrbExtractor::OrbExtractor(const camera::OrbSettings& settings, const camera::Pi
     sigma2_.resize(static_cast<std::size_t>(n));
     for (int l = 0; l < n; ++l) {
         scales_[static_cast<std::size_t>(l)] = std::pow(settings.scale_factor, l);
-        sigma2_[static_cast<std::size_t>(l)] = scales_[static_cast<std::size_t>(l)] * scales_[static_cast<std::size_t>(l)];
+        sigma2_[static_cast<std::size_t>(l)] =
+            scales_[static_cast<std::size_t>(l)] * scales_[static_cast<std::size_t>(l)];
     }
     // Features per level in proportion to the level's area (ORB-SLAM's geometric series).
     const double f = 1.0 / settings.scale_factor;
@@ -144,8 +153,8 @@ OrbExtractor::OrbExtractor(const camera::OrbSettings& settings, const camera::Pi
     per_level_[static_cast<std::size_t>(n - 1)] = std::max(0, settings.n_features - total);
     disk_extent_.resize(kOrientRadius + 1);
     for (int dy = 0; dy <= kOrientRadius; ++dy) {
-        disk_extent_[static_cast<std::size_t>(dy)] =
-            static_cast<int>(std::floor(std::sqrt(static_cast<double>(kOrientRadius * kOrientRadius - dy * dy))));
+        disk_extent_[static_cast<std::size_t>(dy)] = static_cast<int>(
+            std::floor(std::sqrt(static_cast<double>(kOrientRadius * kOrientRadius - dy * dy))));
     }
     pyramid_.resize(static_cast<std::size_t>(n));
     blurred_.resize(static_cast<std::size_t>(n));
@@ -156,7 +165,8 @@ void OrbExtractor::detect_level(int level, std::vector<cv::KeyPoint>& kps) const
     kps.clear();
     const int x_end = img.cols - kBorder, y_end = img.rows - kBorder;
     const cv::Rect inner(kBorder - 3, kBorder - 3, x_end - kBorder + 6, y_end - kBorder + 6);
-    if (inner.width < 8 || inner.height < 8) return;
+    if (inner.width < 8 || inner.height < 8)
+        return;
     // ORB-SLAM's rule: per cell, the corners of the high threshold, or where a cell has none, those
     // of the low one. One FAST pass over the whole level at the high threshold (a call per cell cost
     // more than the detection itself), then the low threshold only in the cells left empty.
@@ -169,16 +179,20 @@ void OrbExtractor::detect_level(int level, std::vector<cv::KeyPoint>& kps) const
     for (auto& k : found) {
         k.pt.x += static_cast<float>(inner.x);
         k.pt.y += static_cast<float>(inner.y);
-        if (k.pt.x < kBorder || k.pt.y < kBorder || k.pt.x >= x_end || k.pt.y >= y_end) continue;
-        has[static_cast<std::size_t>(static_cast<int>((k.pt.y - kBorder) / kCell) * cols + static_cast<int>((k.pt.x - kBorder) / kCell))] = 1;
+        if (k.pt.x < kBorder || k.pt.y < kBorder || k.pt.x >= x_end || k.pt.y >= y_end)
+            continue;
+        has[static_cast<std::size_t>(static_cast<int>((k.pt.y - kBorder) / kCell) * cols +
+                                     static_cast<int>((k.pt.x - kBorder) / kCell))] = 1;
         kps.push_back(k);
     }
     for (int cy = 0; cy < rows; ++cy) {
         for (int cx = 0; cx < cols; ++cx) {
-            if (has[static_cast<std::size_t>(cy * cols + cx)]) continue;
+            if (has[static_cast<std::size_t>(cy * cols + cx)])
+                continue;
             const int x0 = kBorder + cx * kCell, y0 = kBorder + cy * kCell;
             const int x1 = std::min(x0 + kCell, x_end), y1 = std::min(y0 + kCell, y_end);
-            if (x1 - x0 < 8 || y1 - y0 < 8) continue;
+            if (x1 - x0 < 8 || y1 - y0 < 8)
+                continue;
             // FAST needs 3 pixels around a corner: detect on the cell grown by 3, keep what lies inside.
             const cv::Rect roi(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6);
             found.clear();
@@ -186,7 +200,8 @@ void OrbExtractor::detect_level(int level, std::vector<cv::KeyPoint>& kps) const
             for (auto& k : found) {
                 k.pt.x += static_cast<float>(roi.x);
                 k.pt.y += static_cast<float>(roi.y);
-                if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1) kps.push_back(k);
+                if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1)
+                    kps.push_back(k);
             }
         }
     }
@@ -201,19 +216,24 @@ void OrbExtractor::extract(const cv::Mat& grey, Features& out) {
     pyramid_[0] = grey;
     for (int l = 1; l < settings_.n_levels; ++l) {
         const double s = scales_[static_cast<std::size_t>(l)];
-        const cv::Size size(static_cast<int>(std::lround(grey.cols / s)), static_cast<int>(std::lround(grey.rows / s)));
+        const cv::Size size(static_cast<int>(std::lround(grey.cols / s)),
+                            static_cast<int>(std::lround(grey.rows / s)));
         if (size.width <= 2 * kBorder + 8 || size.height <= 2 * kBorder + 8) {
             pyramid_[static_cast<std::size_t>(l)].release();
             continue;
         }
-        cv::resize(pyramid_[static_cast<std::size_t>(l - 1)].empty() ? grey : pyramid_[static_cast<std::size_t>(l - 1)],
+        cv::resize(pyramid_[static_cast<std::size_t>(l - 1)].empty()
+                       ? grey
+                       : pyramid_[static_cast<std::size_t>(l - 1)],
                    pyramid_[static_cast<std::size_t>(l)], size, 0, 0, cv::INTER_LINEAR);
     }
     std::vector<cv::KeyPoint> kps;
     for (int l = 0; l < settings_.n_levels; ++l) {
         const cv::Mat& img = pyramid_[static_cast<std::size_t>(l)];
-        if (img.empty()) continue;
-        cv::GaussianBlur(img, blurred_[static_cast<std::size_t>(l)], cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
+        if (img.empty())
+            continue;
+        cv::GaussianBlur(img, blurred_[static_cast<std::size_t>(l)], cv::Size(7, 7), 2, 2,
+                         cv::BORDER_REFLECT_101);
         detect_level(l, kps);
         const float scale = static_cast<float>(scales_[static_cast<std::size_t>(l)]);
         for (cv::KeyPoint& k : kps) {

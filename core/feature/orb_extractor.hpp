@@ -15,7 +15,7 @@
 namespace blindnav::feature {
 
 class OrbExtractor {
-public:
+  public:
     OrbExtractor(const camera::OrbSettings& settings, const camera::PinholeCamera& camera);
 
     // Extracts from an 8-bit grey image of the camera's size. Reuses internal buffers.
@@ -23,22 +23,22 @@ public:
 
     int levels() const { return settings_.n_levels; }
     double scale_factor() const { return settings_.scale_factor; }
-    const std::vector<double>& scales() const { return scales_; }          // scale of each level
-    const std::vector<double>& sigma2() const { return sigma2_; }          // scale^2: pixel noise variance
+    const std::vector<double>& scales() const { return scales_; }  // scale of each level
+    const std::vector<double>& sigma2() const { return sigma2_; }  // scale^2: pixel noise variance
     const camera::PinholeCamera& camera() const { return camera_; }
 
-private:
+  private:
     void detect_level(int level, std::vector<cv::KeyPoint>& kps) const;
 
     camera::OrbSettings settings_;
     camera::PinholeCamera camera_;
     std::vector<double> scales_, sigma2_;
-    std::vector<int> per_level_;       // features wanted per level
+    std::vector<int> per_level_;  // features wanted per level
     std::vector<cv::Mat> pyramid_, blurred_;
     std::vector<int> disk_extent_;
     // Scratch space reused between frames (detect_level runs on the extracting thread only).
     mutable std::vector<cv::KeyPoint> fast_buffer_;
-    mutable std::vector<std::uint8_t> cell_strong_;     // half-width of the orientation disk per row
+    mutable std::vector<std::uint8_t> cell_strong_;  // half-width of the orientation disk per row
 };
 
 }  // namespace blindnav::feature

@@ -12,10 +12,16 @@
 
 namespace blindnav::geometry {
 
-inline Eigen::Vector2d to_ground(const Eigen::Vector3d& p) { return {p.x(), p.z()}; }
-inline Eigen::Vector3d from_ground(const Eigen::Vector2d& g, double height) { return {g.x(), height, g.y()}; }
+inline Eigen::Vector2d to_ground(const Eigen::Vector3d& p) {
+    return {p.x(), p.z()};
+}
+inline Eigen::Vector3d from_ground(const Eigen::Vector2d& g, double height) {
+    return {g.x(), height, g.y()};
+}
 
-inline Eigen::Vector2d right_of(const Eigen::Vector2d& forward) { return {-forward.y(), forward.x()}; }
+inline Eigen::Vector2d right_of(const Eigen::Vector2d& forward) {
+    return {-forward.y(), forward.x()};
+}
 
 // Signed angle (radians) from `forward` to `direction`, positive when `direction` lies to the right.
 inline double signed_angle_right(const Eigen::Vector2d& forward, const Eigen::Vector2d& direction) {

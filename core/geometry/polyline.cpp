@@ -20,7 +20,8 @@ Polyline2d::Polyline2d(std::vector<Eigen::Vector2d> points) {
 }
 
 PolylineProjection Polyline2d::project(const Eigen::Vector2d& p) const {
-    return project_within(p, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+    return project_within(p, -std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity());
 }
 
 PolylineProjection Polyline2d::project_within(const Eigen::Vector2d& p, double from, double to) const {
@@ -57,9 +58,12 @@ PolylineProjection Polyline2d::project_within(const Eigen::Vector2d& p, double f
 }
 
 Eigen::Vector2d Polyline2d::point_at(double s) const {
-    if (points_.empty()) return Eigen::Vector2d::Zero();
-    if (s <= 0 || points_.size() == 1) return points_.front();
-    if (s >= length()) return points_.back();
+    if (points_.empty())
+        return Eigen::Vector2d::Zero();
+    if (s <= 0 || points_.size() == 1)
+        return points_.front();
+    if (s >= length())
+        return points_.back();
     const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
     const std::size_t i = static_cast<std::size_t>(it - cumulative_.begin()) - 1;
     const double u = (s - cumulative_[i]) / (cumulative_[i + 1] - cumulative_[i]);
@@ -67,7 +71,8 @@ Eigen::Vector2d Polyline2d::point_at(double s) const {
 }
 
 Eigen::Vector2d Polyline2d::direction_at(double s) const {
-    if (points_.size() < 2) return Eigen::Vector2d::UnitY();
+    if (points_.size() < 2)
+        return Eigen::Vector2d::UnitY();
     const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), std::clamp(s, 0.0, length()));
     std::size_t i = static_cast<std::size_t>(it - cumulative_.begin());
     i = std::clamp<std::size_t>(i, 1, points_.size() - 1) - 1;
@@ -78,7 +83,8 @@ namespace {
 
 void rdp(const std::vector<Eigen::Vector2d>& pts, std::size_t first, std::size_t last, double tol,
          std::vector<bool>& keep) {
-    if (last <= first + 1) return;
+    if (last <= first + 1)
+        return;
     const Eigen::Vector2d a = pts[first], b = pts[last];
     const Eigen::Vector2d ab = b - a;
     const double len = ab.norm();
@@ -102,13 +108,15 @@ void rdp(const std::vector<Eigen::Vector2d>& pts, std::size_t first, std::size_t
 }  // namespace
 
 std::vector<Eigen::Vector2d> simplify_rdp(const std::vector<Eigen::Vector2d>& points, double tolerance) {
-    if (points.size() <= 2) return points;
+    if (points.size() <= 2)
+        return points;
     std::vector<bool> keep(points.size(), false);
     keep.front() = keep.back() = true;
     rdp(points, 0, points.size() - 1, tolerance, keep);
     std::vector<Eigen::Vector2d> out;
     for (std::size_t i = 0; i < points.size(); ++i) {
-        if (keep[i]) out.push_back(points[i]);
+        if (keep[i])
+            out.push_back(points[i]);
     }
     return out;
 }

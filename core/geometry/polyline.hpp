@@ -10,15 +10,15 @@
 namespace blindnav::geometry {
 
 struct PolylineProjection {
-    double distance = 0;        // from the point to the polyline
-    double arc_length = 0;      // of the closest point, from the start
-    double signed_offset = 0;   // > 0 when the point is to the right of the direction of travel
-    std::size_t segment = 0;    // index of the segment holding the closest point
+    double distance = 0;       // from the point to the polyline
+    double arc_length = 0;     // of the closest point, from the start
+    double signed_offset = 0;  // > 0 when the point is to the right of the direction of travel
+    std::size_t segment = 0;   // index of the segment holding the closest point
     Eigen::Vector2d closest = Eigen::Vector2d::Zero();
 };
 
 class Polyline2d {
-public:
+  public:
     Polyline2d() = default;
     explicit Polyline2d(std::vector<Eigen::Vector2d> points);  // consecutive duplicates are dropped
 
@@ -33,7 +33,7 @@ public:
     Eigen::Vector2d point_at(double arc_length) const;      // clamped to [0, length]
     Eigen::Vector2d direction_at(double arc_length) const;  // unit tangent of the segment there
 
-private:
+  private:
     std::vector<Eigen::Vector2d> points_;
     std::vector<double> cumulative_;  // arc length at each point
 };

@@ -7,14 +7,22 @@ namespace {
 
 int priority_of(CueKind k) {
     switch (k) {
-        case CueKind::obstacle: return 0;
-        case CueKind::lost: return 1;
-        case CueKind::off_route: return 2;
-        case CueKind::relocalized: return 3;
-        case CueKind::back_on_route: return 3;
-        case CueKind::turn: return 4;
-        case CueKind::arrived: return 4;
-        case CueKind::progress: return 5;
+        case CueKind::obstacle:
+            return 0;
+        case CueKind::lost:
+            return 1;
+        case CueKind::off_route:
+            return 2;
+        case CueKind::relocalized:
+            return 3;
+        case CueKind::back_on_route:
+            return 3;
+        case CueKind::turn:
+            return 4;
+        case CueKind::arrived:
+            return 4;
+        case CueKind::progress:
+            return 5;
     }
     return 5;
 }
@@ -23,16 +31,24 @@ Cue make(CueKind kind, double t, std::string text, std::string earcon, std::stri
     return Cue{kind, t, std::move(text), priority_of(kind), std::move(earcon), std::move(haptic)};
 }
 
-std::string metres(double m) { return std::to_string(static_cast<int>(std::lround(m))) + (std::lround(m) == 1 ? " metre" : " metres"); }
+std::string metres(double m) {
+    return std::to_string(static_cast<int>(std::lround(m))) + (std::lround(m) == 1 ? " metre" : " metres");
+}
 
 std::optional<Cue> turn_cue(NextStep s, double t) {
     switch (s) {
-        case NextStep::left: return make(CueKind::turn, t, "Turn left", "turn_left", "left_double");
-        case NextStep::right: return make(CueKind::turn, t, "Turn right", "turn_right", "right_double");
-        case NextStep::slight_left: return make(CueKind::turn, t, "Bear left", "bear_left", "left_single");
-        case NextStep::slight_right: return make(CueKind::turn, t, "Bear right", "bear_right", "right_single");
-        case NextStep::turn_around: return make(CueKind::turn, t, "Turn around", "turn_around", "both_long");
-        default: return std::nullopt;
+        case NextStep::left:
+            return make(CueKind::turn, t, "Turn left", "turn_left", "left_double");
+        case NextStep::right:
+            return make(CueKind::turn, t, "Turn right", "turn_right", "right_double");
+        case NextStep::slight_left:
+            return make(CueKind::turn, t, "Bear left", "bear_left", "left_single");
+        case NextStep::slight_right:
+            return make(CueKind::turn, t, "Bear right", "bear_right", "right_single");
+        case NextStep::turn_around:
+            return make(CueKind::turn, t, "Turn around", "turn_around", "both_long");
+        default:
+            return std::nullopt;
     }
 }
 
@@ -40,24 +56,36 @@ std::optional<Cue> turn_cue(NextStep s, double t) {
 
 const char* to_string(CueKind k) {
     switch (k) {
-        case CueKind::obstacle: return "obstacle";
-        case CueKind::lost: return "lost";
-        case CueKind::relocalized: return "relocalized";
-        case CueKind::off_route: return "off_route";
-        case CueKind::back_on_route: return "back_on_route";
-        case CueKind::turn: return "turn";
-        case CueKind::arrived: return "arrived";
-        case CueKind::progress: return "progress";
+        case CueKind::obstacle:
+            return "obstacle";
+        case CueKind::lost:
+            return "lost";
+        case CueKind::relocalized:
+            return "relocalized";
+        case CueKind::off_route:
+            return "off_route";
+        case CueKind::back_on_route:
+            return "back_on_route";
+        case CueKind::turn:
+            return "turn";
+        case CueKind::arrived:
+            return "arrived";
+        case CueKind::progress:
+            return "progress";
     }
     return "?";
 }
 
-bool CuePolicy::due(CueKind kind, double t) const { return t - last_time_[static_cast<int>(kind)] >= options_.repeat_interval_s; }
+bool CuePolicy::due(CueKind kind, double t) const {
+    return t - last_time_[static_cast<int>(kind)] >= options_.repeat_interval_s;
+}
 
 std::optional<Cue> CuePolicy::choose(double t, std::optional<Cue> c) {
-    if (!c) return std::nullopt;
+    if (!c)
+        return std::nullopt;
     // A more urgent cue still playing is never cut off; this one is dropped, not queued.
-    if (t < playing_until_ && playing_priority_ < c->priority) return std::nullopt;
+    if (t < playing_until_ && playing_priority_ < c->priority)
+        return std::nullopt;
     playing_until_ = t + options_.speech_seconds_per_char * static_cast<double>(c->text.size()) + 0.3;
     playing_priority_ = c->priority;
     last_time_[static_cast<int>(c->kind)] = t;
@@ -65,35 +93,45 @@ std::optional<Cue> CuePolicy::choose(double t, std::optional<Cue> c) {
     return c;
 }
 
-std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidance& g, const std::optional<ObstacleWarning>& obstacle) {
+std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidance& g,
+                                     const std::optional<ObstacleWarning>& obstacle) {
     // Candidates in order of urgency; the first one that is due wins this frame.
     std::optional<Cue> pick;
     auto offer = [&](std::optional<Cue> c) {
-        if (!pick && c) pick = std::move(c);
+        if (!pick && c)
+            pick = std::move(c);
     };
     if (obstacle && due(CueKind::obstacle, t)) {
-        offer(make(CueKind::obstacle, t, obstacle->what + " ahead, " + metres(obstacle->distance_m), "obstacle", "both_fast"));
+        offer(make(CueKind::obstacle, t, obstacle->what + " ahead, " + metres(obstacle->distance_m),
+                   "obstacle", "both_fast"));
     }
     const bool trusted = quality == PoseQuality::trusted;
     if (!trusted) {
         // Said at once when the position is lost, then reminded; low confidence counts as lost for
         // guidance (nothing is guessed), but is only announced after the first trusted fix.
-        if ((!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) || (announced_lost_ && due(CueKind::lost, t))) {
-            offer(make(CueKind::lost, t, ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost", "long"));
+        if ((!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) ||
+            (announced_lost_ && due(CueKind::lost, t))) {
+            offer(make(CueKind::lost, t,
+                       ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost",
+                       "long"));
         }
     } else {
-        if (announced_lost_) offer(make(CueKind::relocalized, t, "Position found", "found", "short"));
+        if (announced_lost_)
+            offer(make(CueKind::relocalized, t, "Position found", "found", "short"));
         ever_trusted_ = true;
     }
     last_quality_ = quality;
 
     if (trusted && g.valid) {
         if (g.off_route && (!off_route_ || due(CueKind::off_route, t))) {
-            offer(make(CueKind::off_route, t, std::string("Off route, go ") + (g.signed_lateral_m > 0 ? "left" : "right"), "off_route",
-                       g.signed_lateral_m > 0 ? "left_long" : "right_long"));
+            offer(make(CueKind::off_route, t,
+                       std::string("Off route, go ") + (g.signed_lateral_m > 0 ? "left" : "right"),
+                       "off_route", g.signed_lateral_m > 0 ? "left_long" : "right_long"));
         }
-        if (!g.off_route && off_route_) offer(make(CueKind::back_on_route, t, "Back on route", "on_route", "short"));
-        if (g.arrived && !arrived_) offer(make(CueKind::arrived, t, "You have arrived", "arrived", "triple"));
+        if (!g.off_route && off_route_)
+            offer(make(CueKind::back_on_route, t, "Back on route", "on_route", "short"));
+        if (g.arrived && !arrived_)
+            offer(make(CueKind::arrived, t, "You have arrived", "arrived", "triple"));
         // A turn is said once it has held a few frames and differs from the last one said.
         if (g.next_step == pending_step_) {
             ++pending_frames_;
@@ -109,7 +147,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
                 offer(c);
             }
         }
-        if (next_progress_s_ < 0) next_progress_s_ = g.route_s + options_.progress_every_m;
+        if (next_progress_s_ < 0)
+            next_progress_s_ = g.route_s + options_.progress_every_m;
         if (g.route_s >= next_progress_s_ && g.route_left > options_.progress_every_m / 2) {
             offer(make(CueKind::progress, t, metres(g.route_left) + " to go", "progress", "none"));
         }
@@ -117,13 +156,20 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     std::optional<Cue> played = choose(t, pick);
     if (played) {
         // What was said is now known to the user.
-        if (played->kind == CueKind::lost) announced_lost_ = true;
-        if (played->kind == CueKind::relocalized) announced_lost_ = false;
-        if (played->kind == CueKind::off_route) off_route_ = true;
-        if (played->kind == CueKind::back_on_route) off_route_ = false;
-        if (played->kind == CueKind::arrived) arrived_ = true;
-        if (played->kind == CueKind::turn) said_step_ = pending_step_;
-        if (played->kind == CueKind::progress) next_progress_s_ = g.route_s + options_.progress_every_m;
+        if (played->kind == CueKind::lost)
+            announced_lost_ = true;
+        if (played->kind == CueKind::relocalized)
+            announced_lost_ = false;
+        if (played->kind == CueKind::off_route)
+            off_route_ = true;
+        if (played->kind == CueKind::back_on_route)
+            off_route_ = false;
+        if (played->kind == CueKind::arrived)
+            arrived_ = true;
+        if (played->kind == CueKind::turn)
+            said_step_ = pending_step_;
+        if (played->kind == CueKind::progress)
+            next_progress_s_ = g.route_s + options_.progress_every_m;
     }
     return played;
 }

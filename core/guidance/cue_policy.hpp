@@ -16,34 +16,35 @@ const char* to_string(CueKind kind);
 
 struct Cue {
     CueKind kind = CueKind::progress;
-    double t = 0;           // seconds
-    std::string text;       // short speech
-    int priority = 0;       // 0 most urgent
-    std::string earcon;     // sound id for the audio driver
-    std::string haptic;     // vibration pattern id for the haptic driver
+    double t = 0;        // seconds
+    std::string text;    // short speech
+    int priority = 0;    // 0 most urgent
+    std::string earcon;  // sound id for the audio driver
+    std::string haptic;  // vibration pattern id for the haptic driver
 };
 
 struct ObstacleWarning {
-    std::string what;      // "person", "bicycle", ...
+    std::string what;  // "person", "bicycle", ...
     double distance_m = 0;
 };
 
 struct CuePolicyOptions {
-    double repeat_interval_s = 4.0;    // the same kind again at most this often
+    double repeat_interval_s = 4.0;  // the same kind again at most this often
     double progress_every_m = 10.0;
-    int turn_confirm_frames = 6;       // a turn is said once it holds this many frames (0.2 s)
+    int turn_confirm_frames = 6;  // a turn is said once it holds this many frames (0.2 s)
     double speech_seconds_per_char = 0.065;
 };
 
 class CuePolicy {
-public:
+  public:
     explicit CuePolicy(CuePolicyOptions options = {}) : options_(options) {}
 
     // One frame's situation; returns the cue to play now, if any.
-    std::optional<Cue> update(double t, PoseQuality quality, const Guidance& g, const std::optional<ObstacleWarning>& obstacle);
+    std::optional<Cue> update(double t, PoseQuality quality, const Guidance& g,
+                              const std::optional<ObstacleWarning>& obstacle);
     std::optional<Cue> repeat_last() const { return last_; }
 
-private:
+  private:
     std::optional<Cue> choose(double t, std::optional<Cue> candidate);
     bool due(CueKind kind, double t) const;
 

@@ -16,25 +16,26 @@ namespace blindnav::guidance {
 
 struct Plane {
     Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // unit, pointing up (towards the cameras)
-    double offset = 0;                                   // plane: normal . x + offset = 0
+    double offset = 0;                                  // plane: normal . x + offset = 0
     double signed_distance(const Eigen::Vector3d& x) const { return normal.dot(x) + offset; }
 };
 
 class GroundFrame {
-public:
+  public:
     GroundFrame() = default;
     // `up` unit; `a` any direction in the plane; positions are scaled by `metres_per_unit`.
-    GroundFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d& up, const Eigen::Vector3d& a, double metres_per_unit);
+    GroundFrame(const Eigen::Vector3d& origin, const Eigen::Vector3d& up, const Eigen::Vector3d& a,
+                double metres_per_unit);
     // The simulator's world: y up, ground (x, z), metres.
     static GroundFrame world_y_up();
 
-    Eigen::Vector2d to_ground(const Eigen::Vector3d& p) const;           // metres
+    Eigen::Vector2d to_ground(const Eigen::Vector3d& p) const;                // metres
     Eigen::Vector2d heading(const Eigen::Isometry3d& camera_to_world) const;  // unit, ground plane
-    double height(const Eigen::Vector3d& p) const;                       // metres above the origin's plane
+    double height(const Eigen::Vector3d& p) const;  // metres above the origin's plane
     double metres_per_unit() const { return scale_; }
     const Eigen::Vector3d& up() const { return up_; }
 
-private:
+  private:
     Eigen::Vector3d origin_ = Eigen::Vector3d::Zero(), up_ = Eigen::Vector3d::UnitY();
     Eigen::Vector3d a_ = Eigen::Vector3d::UnitX(), b_ = Eigen::Vector3d::UnitZ();
     double scale_ = 1.0;
@@ -53,6 +54,7 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason = nu
 
 // The route's ground frame: floor from fit_floor, scale from the eye height (automatic scale, the
 // issue's way 1), origin at the first keyframe's foot point.
-std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m, std::string* reason = nullptr);
+std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,
+                                                        std::string* reason = nullptr);
 
 }  // namespace blindnav::guidance

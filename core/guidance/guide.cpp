@@ -8,14 +8,22 @@ namespace blindnav::guidance {
 
 const char* to_string(NextStep s) {
     switch (s) {
-        case NextStep::straight: return "straight";
-        case NextStep::slight_left: return "slight_left";
-        case NextStep::left: return "left";
-        case NextStep::turn_around: return "turn_around";
-        case NextStep::slight_right: return "slight_right";
-        case NextStep::right: return "right";
-        case NextStep::arrived: return "arrived";
-        case NextStep::unknown: return "unknown";
+        case NextStep::straight:
+            return "straight";
+        case NextStep::slight_left:
+            return "slight_left";
+        case NextStep::left:
+            return "left";
+        case NextStep::turn_around:
+            return "turn_around";
+        case NextStep::slight_right:
+            return "slight_right";
+        case NextStep::right:
+            return "right";
+        case NextStep::arrived:
+            return "arrived";
+        case NextStep::unknown:
+            return "unknown";
     }
     return "unknown";
 }
@@ -25,9 +33,12 @@ Guide::Guide(Route route, GroundFrame frame, GuideOptions options)
 
 NextStep Guide::classify(double a) const {
     const double m = std::abs(a);
-    if (m < options_.straight_deg) return NextStep::straight;
-    if (m >= options_.turn_around_deg) return NextStep::turn_around;
-    if (m < options_.slight_deg) return a > 0 ? NextStep::slight_right : NextStep::slight_left;
+    if (m < options_.straight_deg)
+        return NextStep::straight;
+    if (m >= options_.turn_around_deg)
+        return NextStep::turn_around;
+    if (m < options_.slight_deg)
+        return a > 0 ? NextStep::slight_right : NextStep::slight_left;
     return a > 0 ? NextStep::right : NextStep::left;
 }
 
@@ -45,36 +56,43 @@ NextStep Guide::paper_rule(const Eigen::Vector2d& g, double route_s) const {
             nearest = i;
         }
     }
-    const std::size_t ahead = std::min(samples.size() - 1, nearest + static_cast<std::size_t>(options_.paper_k));
+    const std::size_t ahead =
+        std::min(samples.size() - 1, nearest + static_cast<std::size_t>(options_.paper_k));
     const Eigen::Vector2d v1 = samples[nearest] - g, v2 = samples[ahead] - g;
-    if (v1.norm() < 1e-9 || v2.norm() < 1e-9) return NextStep::straight;
+    if (v1.norm() < 1e-9 || v2.norm() < 1e-9)
+        return NextStep::straight;
     const double cross = v1.x() * v2.y() - v1.y() * v2.x();  // > 0: v2 lies right of v1 (ground_plane.hpp)
     const double angle = std::acos(std::clamp(v1.normalized().dot(v2.normalized()), -1.0, 1.0)) * 180 / M_PI;
-    if (angle < options_.paper_straight_deg) return NextStep::straight;
+    if (angle < options_.paper_straight_deg)
+        return NextStep::straight;
     return cross > 0 ? NextStep::right : NextStep::left;
 }
 
 Guidance Guide::update(const Eigen::Isometry3d& camera_to_world, PoseQuality quality) {
     Guidance out;
-    if (quality != PoseQuality::trusted || route_.dense().empty()) return out;  // no guess without a pose
+    if (quality != PoseQuality::trusted || route_.dense().empty())
+        return out;  // no guess without a pose
     out.valid = true;
     const Eigen::Vector2d g = frame_.to_ground(camera_to_world.translation());
     out.position = g;
     // Stay on the stretch walked so far where the route passes close to itself (loops).
     const geometry::PolylineProjection p =
-        progress_ < 0 ? route_.dense().project(g) : route_.dense().project_within(g, progress_ - 3.0, progress_ + 5.0);
+        progress_ < 0 ? route_.dense().project(g)
+                      : route_.dense().project_within(g, progress_ - 3.0, progress_ + 5.0);
     progress_ = p.arc_length;
     out.route_s = p.arc_length;
     out.route_left = std::max(0.0, route_.length() - p.arc_length);
     out.lateral_m = p.distance;
     out.signed_lateral_m = p.signed_offset;
-    if (off_route_ ? p.distance < options_.back_on_route_m : p.distance > options_.off_route_m) off_route_ = !off_route_;
+    if (off_route_ ? p.distance < options_.back_on_route_m : p.distance > options_.off_route_m)
+        off_route_ = !off_route_;
     out.off_route = off_route_;
 
     const Eigen::Vector2d heading = frame_.heading(camera_to_world);
     const Eigen::Vector2d target = route_.dense().point_at(p.arc_length + options_.look_ahead_m);
     const Eigen::Vector2d to_target = target - g;
-    out.heading_error_deg = to_target.norm() < 1e-6 ? 0.0 : geometry::signed_angle_right(heading, to_target) * 180 / M_PI;
+    out.heading_error_deg =
+        to_target.norm() < 1e-6 ? 0.0 : geometry::signed_angle_right(heading, to_target) * 180 / M_PI;
     out.paper_step = paper_rule(g, p.arc_length);
     out.arrived = out.route_left < options_.arrive_m;
     if (out.arrived) {

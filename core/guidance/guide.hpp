@@ -23,33 +23,33 @@ enum class StepMethod {
 enum class PoseQuality { trusted, low_confidence, lost };
 
 struct GuideOptions {
-    double off_route_m = 0.60;       // alert beyond
-    double back_on_route_m = 0.45;   // clear below (hysteresis)
+    double off_route_m = 0.60;      // alert beyond
+    double back_on_route_m = 0.45;  // clear below (hysteresis)
     double look_ahead_m = 1.5;
-    double straight_deg = 20;        // |angle| below: straight
-    double slight_deg = 35;          // below: slight left/right; above: left/right
-    double turn_around_deg = 150;    // above: turn around
-    double arrive_m = 0.75;          // route left below: arrived
+    double straight_deg = 20;      // |angle| below: straight
+    double slight_deg = 35;        // below: slight left/right; above: left/right
+    double turn_around_deg = 150;  // above: turn around
+    double arrive_m = 0.75;        // route left below: arrived
     int paper_k = 5;
     double paper_straight_deg = 20;  // the paper's rule: angle between the two rays below: straight
     StepMethod method = StepMethod::heading;
 };
 
 struct Guidance {
-    bool valid = false;          // a trusted pose was given
+    bool valid = false;                                  // a trusted pose was given
     Eigen::Vector2d position = Eigen::Vector2d::Zero();  // ground, metres
     double route_s = 0, route_left = 0;
     double lateral_m = 0;
     double signed_lateral_m = 0;  // > 0: the user is right of the route (go left to return)
     bool off_route = false;
-    double heading_error_deg = 0; // > 0: the route lies to the user's right
+    double heading_error_deg = 0;  // > 0: the route lies to the user's right
     NextStep next_step = NextStep::unknown;
     NextStep paper_step = NextStep::unknown;  // the paper's rule, always computed beside
     bool arrived = false;
 };
 
 class Guide {
-public:
+  public:
     Guide(Route route, GroundFrame frame, GuideOptions options = {});
 
     // camera_to_world in the map frame.
@@ -60,7 +60,7 @@ public:
     // Classification of a signed angle (degrees, > 0 right) by the options' thresholds.
     NextStep classify(double angle_deg) const;
 
-private:
+  private:
     NextStep paper_rule(const Eigen::Vector2d& position, double route_s) const;
 
     Route route_;

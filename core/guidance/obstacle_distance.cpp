@@ -2,11 +2,14 @@
 
 namespace blindnav::guidance {
 
-std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame, const camera::PinholeCamera& camera,
-                                                  const Eigen::Isometry3d& camera_to_world, const ImageBox& box, const Route& route,
+std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame,
+                                                  const camera::PinholeCamera& camera,
+                                                  const Eigen::Isometry3d& camera_to_world,
+                                                  const ImageBox& box, const Route& route,
                                                   double user_route_s, const ObstacleOptions& options) {
     const double bottom = box.y + box.height;
-    if (bottom >= camera.height() - 2) return std::nullopt;  // the foot is cut off
+    if (bottom >= camera.height() - 2)
+        return std::nullopt;  // the foot is cut off
     const Eigen::Vector2d foot_pixel(box.x + box.width / 2, bottom);
     const Eigen::Vector2d n = camera.undistort_pixel(foot_pixel);
     const Eigen::Vector3d ray = camera_to_world.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0);
@@ -14,13 +17,16 @@ std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame, cons
     // Heights in metres above the floor plane through the ground frame's origin.
     const double h = frame.height(c);
     const double drop = frame.height(c + ray) - h;  // height change per unit of ray
-    if (!(h > 0) || !(drop < -1e-9)) return std::nullopt;
+    if (!(h > 0) || !(drop < -1e-9))
+        return std::nullopt;
     const Eigen::Vector3d foot = c + (-h / drop) * ray;
     ObstacleEstimate e;
     e.ground = frame.to_ground(foot);
     e.distance_m = (e.ground - frame.to_ground(c)).norm();
-    if (!(e.distance_m <= options.max_distance_m)) return std::nullopt;
-    const geometry::PolylineProjection p = route.dense().project_within(e.ground, user_route_s - 0.5, user_route_s + 10.0);
+    if (!(e.distance_m <= options.max_distance_m))
+        return std::nullopt;
+    const geometry::PolylineProjection p =
+        route.dense().project_within(e.ground, user_route_s - 0.5, user_route_s + 10.0);
     e.on_path = p.distance < options.path_half_width_m && p.arc_length > user_route_s;
     return e;
 }

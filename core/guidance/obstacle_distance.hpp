@@ -20,9 +20,9 @@ struct ImageBox {
 };
 
 struct ObstacleEstimate {
-    double distance_m = 0;                          // horizontal, from the camera
+    double distance_m = 0;                             // horizontal, from the camera
     Eigen::Vector2d ground = Eigen::Vector2d::Zero();  // where it stands, ground metres
-    bool on_path = false;                           // within the path's half width, ahead of the user
+    bool on_path = false;                              // within the path's half width, ahead of the user
 };
 
 struct ObstacleOptions {
@@ -32,8 +32,10 @@ struct ObstacleOptions {
 
 // Nothing when the box's bottom edge lies at or above the horizon (no floor point) or the box is
 // cut by the image's lower border (its foot is not in view).
-std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame, const camera::PinholeCamera& camera,
-                                                  const Eigen::Isometry3d& camera_to_world, const ImageBox& box, const Route& route,
+std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame,
+                                                  const camera::PinholeCamera& camera,
+                                                  const Eigen::Isometry3d& camera_to_world,
+                                                  const ImageBox& box, const Route& route,
                                                   double user_route_s, const ObstacleOptions& options = {});
 
 }  // namespace blindnav::guidance

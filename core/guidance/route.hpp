@@ -12,12 +12,12 @@
 namespace blindnav::guidance {
 
 struct RouteOptions {
-    int smoothing_half_window = 1;      // keyframes each side in the moving average
+    int smoothing_half_window = 1;  // keyframes each side in the moving average
     double simplify_tolerance_m = 0.25;
 };
 
 class Route {
-public:
+  public:
     Route() = default;
     explicit Route(const std::vector<Eigen::Vector2d>& ground_points, const RouteOptions& options = {});
 
@@ -32,7 +32,7 @@ public:
     // Reversed (navigate the route backwards).
     Route reversed() const;
 
-private:
+  private:
     std::vector<Eigen::Vector2d> samples_;
     std::vector<double> sample_s_;
     geometry::Polyline2d dense_, turns_;

@@ -27,7 +27,7 @@ struct ListedImage {
 
 // Image files named in an index (or found in a folder), read one at a time.
 class ListedSequence final : public ImageSequence {
-public:
+  public:
     ListedSequence(std::vector<ListedImage> images, SequenceLayout layout)
         : images_(std::move(images)), layout_(layout) {}
 
@@ -45,14 +45,14 @@ public:
     std::size_t size() const override { return images_.size(); }
     SequenceLayout layout() const override { return layout_; }
 
-private:
+  private:
     std::vector<ListedImage> images_;
     SequenceLayout layout_;
     std::size_t cursor_ = 0;
 };
 
 class VideoSequence final : public ImageSequence {
-public:
+  public:
     VideoSequence(const std::string& path, double fps) : path_(path) {
         if (!capture_.open(path)) {
             throw Error(path + ": cannot open as a video file");
@@ -97,7 +97,7 @@ public:
     std::size_t size() const override { return count_; }
     SequenceLayout layout() const override { return SequenceLayout::video; }
 
-private:
+  private:
     std::string path_;
     cv::VideoCapture capture_;
     double fps_ = 0;
@@ -107,7 +107,8 @@ private:
 };
 
 bool is_image_file(const fs::path& p) {
-    static const std::array<std::string, 9> exts = {".png", ".jpg", ".jpeg", ".bmp", ".pgm", ".ppm", ".tif", ".tiff", ".webp"};
+    static const std::array<std::string, 9> exts = {".png", ".jpg", ".jpeg", ".bmp", ".pgm",
+                                                    ".ppm", ".tif", ".tiff", ".webp"};
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
     return std::find(exts.begin(), exts.end(), ext) != exts.end();
@@ -210,11 +211,16 @@ std::unique_ptr<ImageSequence> open_folder(const fs::path& dir, double fps) {
 
 const char* to_string(SequenceLayout layout) {
     switch (layout) {
-        case SequenceLayout::tum: return "tum";
-        case SequenceLayout::kitti: return "kitti";
-        case SequenceLayout::euroc: return "euroc";
-        case SequenceLayout::image_folder: return "folder";
-        case SequenceLayout::video: return "video";
+        case SequenceLayout::tum:
+            return "tum";
+        case SequenceLayout::kitti:
+            return "kitti";
+        case SequenceLayout::euroc:
+            return "euroc";
+        case SequenceLayout::image_folder:
+            return "folder";
+        case SequenceLayout::video:
+            return "video";
     }
     return "unknown";
 }

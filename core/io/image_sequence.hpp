@@ -25,7 +25,7 @@ struct SequenceOptions {
 };
 
 class ImageSequence {
-public:
+  public:
     virtual ~ImageSequence() = default;
     // The next image, or nothing at the end. A missing or unreadable image throws blindnav::Error
     // naming it: a sequence with holes must not look like a short one.
@@ -36,6 +36,7 @@ public:
 };
 
 // Detects the layout of `path` and opens it. Throws blindnav::Error when nothing fits.
-std::unique_ptr<ImageSequence> open_image_sequence(const std::string& path, const SequenceOptions& options = {});
+std::unique_ptr<ImageSequence> open_image_sequence(const std::string& path,
+                                                   const SequenceOptions& options = {});
 
 }  // namespace blindnav::io

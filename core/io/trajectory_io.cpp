@@ -13,7 +13,9 @@
 namespace blindnav::io {
 namespace {
 
-std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
+std::string where(const std::string& path, int line) {
+    return path + ":" + std::to_string(line);
+}
 
 Eigen::Quaterniond checked_quaternion(double w, double x, double y, double z, const std::string& at) {
     Eigen::Quaterniond q(w, x, y, z);
@@ -32,7 +34,8 @@ Eigen::Quaterniond checked_quaternion(double w, double x, double y, double z, co
 // already orthonormal to the precision our own writer prints is kept as read, so that a written
 // trajectory reads back and writes again to identical text.
 Eigen::Matrix3d checked_rotation(const Eigen::Matrix3d& m, const std::string& at) {
-    if ((m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-8 && m.determinant() > 0) {
+    if ((m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-8 &&
+        m.determinant() > 0) {
         return m;
     }
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -81,7 +84,8 @@ Trajectory read_tum(const std::string& path) {
         }
         StampedPose p;
         p.t = v[0];
-        p.camera_to_world.linear() = checked_quaternion(v[7], v[4], v[5], v[6], where(path, line)).toRotationMatrix();
+        p.camera_to_world.linear() =
+            checked_quaternion(v[7], v[4], v[5], v[6], where(path, line)).toRotationMatrix();
         p.camera_to_world.translation() = Eigen::Vector3d(v[1], v[2], v[3]);
         out.push_back(p);
     });
@@ -139,7 +143,8 @@ Trajectory read_euroc(const std::string& path) {
         }
         StampedPose p;
         p.t = v[0] * 1e-9;
-        p.camera_to_world.linear() = checked_quaternion(v[4], v[5], v[6], v[7], where(path, line)).toRotationMatrix();
+        p.camera_to_world.linear() =
+            checked_quaternion(v[4], v[5], v[6], v[7], where(path, line)).toRotationMatrix();
         p.camera_to_world.translation() = Eigen::Vector3d(v[1], v[2], v[3]);
         out.push_back(p);
     });
@@ -174,10 +179,14 @@ Eigen::Quaterniond canonical(const Eigen::Matrix3d& r) {
 }  // namespace
 
 TrajectoryFormat parse_trajectory_format(const std::string& name) {
-    if (name == "auto") return TrajectoryFormat::automatic;
-    if (name == "tum") return TrajectoryFormat::tum;
-    if (name == "kitti") return TrajectoryFormat::kitti;
-    if (name == "euroc") return TrajectoryFormat::euroc;
+    if (name == "auto")
+        return TrajectoryFormat::automatic;
+    if (name == "tum")
+        return TrajectoryFormat::tum;
+    if (name == "kitti")
+        return TrajectoryFormat::kitti;
+    if (name == "euroc")
+        return TrajectoryFormat::euroc;
     throw Error("unknown trajectory format \"" + name + "\" (auto, tum, kitti, euroc)");
 }
 
@@ -189,10 +198,14 @@ Trajectory read_trajectory(const std::string& path, TrajectoryFormat format, con
         format = detect(path);
     }
     switch (format) {
-        case TrajectoryFormat::tum: return read_tum(path);
-        case TrajectoryFormat::kitti: return read_kitti(path, kitti_times);
-        case TrajectoryFormat::euroc: return read_euroc(path);
-        case TrajectoryFormat::automatic: break;
+        case TrajectoryFormat::tum:
+            return read_tum(path);
+        case TrajectoryFormat::kitti:
+            return read_kitti(path, kitti_times);
+        case TrajectoryFormat::euroc:
+            return read_euroc(path);
+        case TrajectoryFormat::automatic:
+            break;
     }
     throw Error(path + ": unknown trajectory format");
 }
@@ -203,8 +216,8 @@ void write_tum(const std::string& path, const Trajectory& trajectory) {
     for (const StampedPose& p : trajectory) {
         const Eigen::Vector3d t = p.camera_to_world.translation();
         const Eigen::Quaterniond q = canonical(p.camera_to_world.linear());
-        std::fprintf(f, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.t, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(),
-                     q.w());
+        std::fprintf(f, "%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.t, t.x(), t.y(), t.z(), q.x(), q.y(),
+                     q.z(), q.w());
     }
     close_checked(f, path);
 }
@@ -233,8 +246,9 @@ void write_euroc(const std::string& path, const Trajectory& trajectory) {
     for (const StampedPose& p : trajectory) {
         const Eigen::Vector3d t = p.camera_to_world.translation();
         const Eigen::Quaterniond q = canonical(p.camera_to_world.linear());
-        std::fprintf(f, "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", static_cast<long long>(std::llround(p.t * 1e9)),
-                     t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z());
+        std::fprintf(f, "%lld,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n",
+                     static_cast<long long>(std::llround(p.t * 1e9)), t.x(), t.y(), t.z(), q.w(), q.x(),
+                     q.y(), q.z());
     }
     close_checked(f, path);
 }

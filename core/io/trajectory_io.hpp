@@ -11,7 +11,7 @@
 namespace blindnav::io {
 
 struct StampedPose {
-    double t = 0;                                                 // seconds
+    double t = 0;  // seconds
     Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
 };
 using Trajectory = std::vector<StampedPose>;

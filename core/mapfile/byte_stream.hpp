@@ -16,7 +16,7 @@ namespace blindnav::mapfile {
 static_assert(std::endian::native == std::endian::little, "map files are little-endian; add byte swapping");
 
 class ByteWriter {
-public:
+  public:
     template <typename T>
     void put(const T& v) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -29,12 +29,12 @@ public:
     }
     const std::vector<std::uint8_t>& bytes() const { return bytes_; }
 
-private:
+  private:
     std::vector<std::uint8_t> bytes_;
 };
 
 class ByteReader {
-public:
+  public:
     ByteReader(const std::uint8_t* data, std::size_t size, std::string origin)
         : data_(data), size_(size), origin_(std::move(origin)) {}
 
@@ -65,9 +65,10 @@ public:
     std::size_t remaining() const { return size_ - pos_; }
     [[noreturn]] void fail(const std::string& what) const;
 
-private:
+  private:
     void need(std::size_t n, const char* what) const {
-        if (n > size_ - pos_) fail(std::string("truncated while reading ") + what);
+        if (n > size_ - pos_)
+            fail(std::string("truncated while reading ") + what);
     }
     const std::uint8_t* data_;
     std::size_t size_;

@@ -47,17 +47,23 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     return static_cast<std::uint32_t>(crc);
 }
 
-bool is_critical(const SectionTag& t) { return t[0] >= 'A' && t[0] <= 'Z'; }
-std::string tag_name(const SectionTag& t) { return std::string(t.begin(), t.end()); }
+bool is_critical(const SectionTag& t) {
+    return t[0] >= 'A' && t[0] <= 'Z';
+}
+std::string tag_name(const SectionTag& t) {
+    return std::string(t.begin(), t.end());
+}
 
 // ---- writing ---------------------------------------------------------------------------------
 
 void put_pose(ByteWriter& w, const Eigen::Isometry3d& t) {
     const Eigen::Matrix3d r = t.linear();
     for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) w.put(r(i, j));
+        for (int j = 0; j < 3; ++j)
+            w.put(r(i, j));
     }
-    for (int i = 0; i < 3; ++i) w.put(t.translation()(i));
+    for (int i = 0; i < 3; ++i)
+        w.put(t.translation()(i));
 }
 
 std::vector<std::uint8_t> camera_section(const camera::CameraSettings& s) {
@@ -70,7 +76,8 @@ std::vector<std::uint8_t> camera_section(const camera::CameraSettings& s) {
     w.put(static_cast<std::int32_t>(c.width()));
     w.put(static_cast<std::int32_t>(c.height()));
     const auto& d = c.distortion();
-    for (double v : {d.k1, d.k2, d.p1, d.p2, d.k3}) w.put(v);
+    for (double v : {d.k1, d.k2, d.p1, d.p2, d.k3})
+        w.put(v);
     w.put(s.fps);
     w.put(static_cast<std::int32_t>(s.orb.n_features));
     w.put(s.orb.scale_factor);
@@ -117,10 +124,12 @@ std::vector<std::uint8_t> point_section(const data::Map& map) {
     for (data::PointId id : ids) {
         const data::MapPoint& p = *map.point(id);
         w.put(p.id());
-        for (int i = 0; i < 3; ++i) w.put(p.position()(i));
+        for (int i = 0; i < 3; ++i)
+            w.put(p.position()(i));
         w.put(p.first_keyframe());
         w.put_bytes(p.descriptor().data(), sizeof(feature::Descriptor));
-        for (int i = 0; i < 3; ++i) w.put(p.normal()(i));
+        for (int i = 0; i < 3; ++i)
+            w.put(p.normal()(i));
         w.put(p.min_distance());
         w.put(p.max_distance());
         w.put(static_cast<std::int32_t>(p.visible()));
@@ -138,7 +147,8 @@ std::vector<std::uint8_t> order_section(const data::Map& map) {
     ByteWriter w;
     const auto order = map.keyframes_in_order();
     w.put(static_cast<std::uint64_t>(order.size()));
-    for (data::KeyframeId id : order) w.put(id);
+    for (data::KeyframeId id : order)
+        w.put(id);
     return w.bytes();
 }
 
@@ -153,14 +163,17 @@ void put_section(ByteWriter& w, const SectionTag& t, const std::vector<std::uint
 Eigen::Isometry3d get_pose(ByteReader& r, const char* what) {
     Eigen::Matrix3d rot;
     for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) rot(i, j) = r.finite(what);
+        for (int j = 0; j < 3; ++j)
+            rot(i, j) = r.finite(what);
     }
     Eigen::Vector3d t;
-    for (int i = 0; i < 3; ++i) t(i) = r.finite(what);
+    for (int i = 0; i < 3; ++i)
+        t(i) = r.finite(what);
     if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm() > 1e-6 || rot.determinant() < 0) {
         r.fail(std::string(what) + " is not a rotation");
     }
-    if (t.norm() > 1e9) r.fail(std::string(what) + " translation is out of range");
+    if (t.norm() > 1e9)
+        r.fail(std::string(what) + " translation is out of range");
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = rot;
     pose.translation() = t;
@@ -185,7 +198,8 @@ camera::CameraSettings read_camera(ByteReader& r, const std::string& origin) {
     s.orb.n_levels = r.get<std::int32_t>("ORB nLevels");
     s.orb.ini_th_fast = r.get<std::int32_t>("ORB iniThFAST");
     s.orb.min_th_fast = r.get<std::int32_t>("ORB minThFAST");
-    if (width <= 0 || height <= 0 || width > 20000 || height > 20000) r.fail("camera image size is not valid");
+    if (width <= 0 || height <= 0 || width > 20000 || height > 20000)
+        r.fail("camera image size is not valid");
     s.camera = camera::PinholeCamera(fx, fy, cx, cy, width, height, d);
     s.source = origin;
     camera::validate(s, origin + ": corrupt map file: camera");
@@ -198,13 +212,16 @@ struct KeyframeLinks {
 };
 
 void read_keyframes(ByteReader& r, const camera::CameraSettings& s, data::Map& map,
-                    std::map<data::KeyframeId, KeyframeLinks>& links, std::vector<data::KeyframeId>& file_order) {
+                    std::map<data::KeyframeId, KeyframeLinks>& links,
+                    std::vector<data::KeyframeId>& file_order) {
     const auto n = r.count("keyframe count", kKeyframeBytes, kMaxKeyframes);
     const double w = s.camera.width(), h = s.camera.height();
     for (std::uint64_t k = 0; k < n; ++k) {
         const auto id = r.get<data::KeyframeId>("keyframe id");
-        if (id < 0) r.fail("negative keyframe id");
-        if (links.count(id) != 0) r.fail("keyframe id " + std::to_string(id) + " appears twice");
+        if (id < 0)
+            r.fail("negative keyframe id");
+        if (links.count(id) != 0)
+            r.fail("keyframe id " + std::to_string(id) + " appears twice");
         const auto frame_index = r.get<std::uint64_t>("keyframe frame index");
         const auto stamp = r.get<std::int64_t>("keyframe timestamp");
         const Eigen::Isometry3d pose = get_pose(r, "keyframe pose");
@@ -227,12 +244,15 @@ void read_keyframes(ByteReader& r, const camera::CameraSettings& s, data::Map& m
             if (!finite || kp.pt.x < 0 || kp.pt.y < 0 || kp.pt.x >= w || kp.pt.y >= h) {
                 r.fail("keypoint outside the image");
             }
-            if (kp.angle < -720 || kp.angle > 720) r.fail("keypoint angle out of range");
-            if (kp.octave >= s.orb.n_levels) r.fail("keypoint level out of range");
+            if (kp.angle < -720 || kp.angle > 720)
+                r.fail("keypoint angle out of range");
+            if (kp.octave >= s.orb.n_levels)
+                r.fail("keypoint level out of range");
             kp.size = static_cast<float>(31.0 * std::pow(s.orb.scale_factor, kp.octave));
             // Derived exactly as the extractor derives it.
             f.undistorted[i] = s.camera.undistorted_pixel({kp.pt.x, kp.pt.y});
-            if (!f.undistorted[i].allFinite()) r.fail("keypoint does not undistort");
+            if (!f.undistorted[i].allFinite())
+                r.fail("keypoint does not undistort");
         }
         const auto nc = r.count("covisibility count", 12, kMaxKeyframes);
         for (std::uint64_t i = 0; i < nc; ++i) {
@@ -253,38 +273,48 @@ void read_points(ByteReader& r, data::Map& map, std::map<data::KeyframeId, Keyfr
     std::set<data::PointId> seen;
     for (std::uint64_t k = 0; k < n; ++k) {
         const auto id = r.get<data::PointId>("map point id");
-        if (id < 0 || !seen.insert(id).second) r.fail("map point id " + std::to_string(id) + " is negative or repeated");
+        if (id < 0 || !seen.insert(id).second)
+            r.fail("map point id " + std::to_string(id) + " is negative or repeated");
         Eigen::Vector3d pos;
-        for (int i = 0; i < 3; ++i) pos(i) = r.finite("map point position");
-        if (pos.norm() > 1e9) r.fail("map point position out of range");
+        for (int i = 0; i < 3; ++i)
+            pos(i) = r.finite("map point position");
+        if (pos.norm() > 1e9)
+            r.fail("map point position out of range");
         const auto first = r.get<data::KeyframeId>("map point's first keyframe");
         feature::Descriptor desc;
         r.get_bytes(desc.data(), sizeof(desc), "map point descriptor");
         Eigen::Vector3d normal;
-        for (int i = 0; i < 3; ++i) normal(i) = r.finite("map point normal");
+        for (int i = 0; i < 3; ++i)
+            normal(i) = r.finite("map point normal");
         const double lo = r.finite("map point min distance"), hi = r.finite("map point max distance");
         const auto visible = r.get<std::int32_t>("map point visible count");
         const auto found = r.get<std::int32_t>("map point found count");
-        if (std::abs(normal.norm() - 1.0) > 1e-6) r.fail("map point normal is not a unit vector");
-        if (!(lo >= 0 && hi >= lo)) r.fail("map point distance range is not valid");
-        if (visible < 1 || found < 0) r.fail("map point counts are not valid");
+        if (std::abs(normal.norm() - 1.0) > 1e-6)
+            r.fail("map point normal is not a unit vector");
+        if (!(lo >= 0 && hi >= lo))
+            r.fail("map point distance range is not valid");
+        if (visible < 1 || found < 0)
+            r.fail("map point counts are not valid");
         data::MapPoint& p = map.restore_point(id, pos, first);
         p.set_descriptor(desc);
         p.set_normal(normal);
         p.set_distance_range(lo, hi);
         p.set_counts(visible, found);
         const auto no = r.count("observation count", 12, kMaxKeyframes);
-        if (no < 2) r.fail("map point " + std::to_string(id) + " has fewer than 2 observations");
+        if (no < 2)
+            r.fail("map point " + std::to_string(id) + " has fewer than 2 observations");
         for (std::uint64_t i = 0; i < no; ++i) {
             const auto kf = r.get<data::KeyframeId>("observing keyframe");
             const auto feature = r.get<std::int32_t>("observing feature");
             auto it = links.find(kf);
-            if (it == links.end()) r.fail("map point observed by unknown keyframe " + std::to_string(kf));
+            if (it == links.end())
+                r.fail("map point observed by unknown keyframe " + std::to_string(kf));
             if (feature < 0 || static_cast<std::size_t>(feature) >= it->second.points.size() ||
                 it->second.points[static_cast<std::size_t>(feature)] != id) {
                 r.fail("observation of map point " + std::to_string(id) + " does not match its keyframe");
             }
-            if (p.observations().count(kf) != 0) r.fail("map point observed twice by one keyframe");
+            if (p.observations().count(kf) != 0)
+                r.fail("map point observed twice by one keyframe");
             p.add_observation(kf, feature);
         }
     }
@@ -292,7 +322,9 @@ void read_points(ByteReader& r, data::Map& map, std::map<data::KeyframeId, Keyfr
 
 }  // namespace
 
-SectionTag tag(const char (&four)[5]) { return {four[0], four[1], four[2], four[3]}; }
+SectionTag tag(const char (&four)[5]) {
+    return {four[0], four[1], four[2], four[3]};
+}
 
 std::vector<std::uint8_t> encode(const camera::CameraSettings& settings, const data::Map& map,
                                  const std::map<SectionTag, std::vector<std::uint8_t>>& extra_sections) {
@@ -301,7 +333,8 @@ std::vector<std::uint8_t> encode(const camera::CameraSettings& settings, const d
     put_section(payload, tag("KFRM"), keyframe_section(map));
     put_section(payload, tag("MPTS"), point_section(map));
     put_section(payload, tag("ORDR"), order_section(map));
-    for (const auto& [t, bytes] : extra_sections) put_section(payload, t, bytes);
+    for (const auto& [t, bytes] : extra_sections)
+        put_section(payload, t, bytes);
 
     ByteWriter out;
     out.put_bytes(kMagic, sizeof(kMagic));
@@ -323,20 +356,23 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
     }
     const auto version = header.get<std::uint32_t>("format version");
     if (version != kFormatVersion) {
-        throw Error(origin + ": map file format version " + std::to_string(version) + " is not supported (this build reads version " +
-                    std::to_string(kFormatVersion) + "); record the route again or update the software");
+        throw Error(origin + ": map file format version " + std::to_string(version) +
+                    " is not supported (this build reads version " + std::to_string(kFormatVersion) +
+                    "); record the route again or update the software");
     }
     const auto pattern = header.get<std::uint32_t>("descriptor pattern version");
     if (pattern != feature::kBriefPatternVersion) {
-        throw Error(origin + ": map was recorded with ORB descriptor pattern " + std::to_string(pattern) + ", this build uses " +
-                    std::to_string(feature::kBriefPatternVersion) + "; record the route again");
+        throw Error(origin + ": map was recorded with ORB descriptor pattern " + std::to_string(pattern) +
+                    ", this build uses " + std::to_string(feature::kBriefPatternVersion) +
+                    "; record the route again");
     }
     const auto payload_size = header.get<std::uint64_t>("payload size");
     const auto crc = header.get<std::uint32_t>("checksum");
     header.get<std::uint32_t>("reserved");
     if (payload_size != header.remaining()) {
-        throw Error(origin + ": map file is truncated or has trailing bytes (payload " + std::to_string(header.remaining()) +
-                    " bytes, header says " + std::to_string(payload_size) + ")");
+        throw Error(origin + ": map file is truncated or has trailing bytes (payload " +
+                    std::to_string(header.remaining()) + " bytes, header says " +
+                    std::to_string(payload_size) + ")");
     }
     const std::uint8_t* payload = data + kHeaderBytes;
     if (crc32_of(payload, payload_size) != crc) {
@@ -357,27 +393,38 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
         ByteReader r(body, length, origin + " [" + tag_name(t) + "]");
         if (next_critical < critical.size() && t == critical[next_critical]) {
             switch (next_critical) {
-                case 0: out.settings = read_camera(r, origin); break;
-                case 1: read_keyframes(r, out.settings, *out.map, links, file_order); break;
-                case 2: read_points(r, *out.map, links); break;
+                case 0:
+                    out.settings = read_camera(r, origin);
+                    break;
+                case 1:
+                    read_keyframes(r, out.settings, *out.map, links, file_order);
+                    break;
+                case 2:
+                    read_points(r, *out.map, links);
+                    break;
                 case 3: {
                     const auto n = r.count("route length", 8, kMaxKeyframes);
                     std::vector<data::KeyframeId> order(n);
-                    for (auto& id : order) id = r.get<data::KeyframeId>("route keyframe");
+                    for (auto& id : order)
+                        id = r.get<data::KeyframeId>("route keyframe");
                     auto sorted = order;
                     std::sort(sorted.begin(), sorted.end());
                     auto expected = file_order;
                     std::sort(expected.begin(), expected.end());
-                    if (sorted != expected) r.fail("the route order does not list each keyframe exactly once");
+                    if (sorted != expected)
+                        r.fail("the route order does not list each keyframe exactly once");
                     out.map->restore_order(std::move(order));
                     break;
                 }
-                default: break;
+                default:
+                    break;
             }
-            if (r.remaining() != 0) r.fail("unexpected bytes at the end of the section");
+            if (r.remaining() != 0)
+                r.fail("unexpected bytes at the end of the section");
             ++next_critical;
         } else if (is_critical(t)) {
-            throw Error(origin + ": corrupt or newer map file: unexpected critical section '" + tag_name(t) + "'");
+            throw Error(origin + ": corrupt or newer map file: unexpected critical section '" + tag_name(t) +
+                        "'");
         } else {
             if (!out.extra_sections.emplace(t, std::vector<std::uint8_t>(body, body + length)).second) {
                 throw Error(origin + ": corrupt map file: section '" + tag_name(t) + "' appears twice");
@@ -385,7 +432,8 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
         }
     }
     if (next_critical != critical.size()) {
-        throw Error(origin + ": corrupt map file: section '" + tag_name(critical[next_critical]) + "' is missing");
+        throw Error(origin + ": corrupt map file: section '" + tag_name(critical[next_critical]) +
+                    "' is missing");
     }
 
     // Both directions of every feature-point link must agree (the point side was checked on reading).
@@ -394,13 +442,16 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
         data::Keyframe* kf = map.keyframe(kf_id);
         for (std::size_t i = 0; i < l.points.size(); ++i) {
             const data::PointId p_id = l.points[i];
-            if (p_id == data::kNone) continue;
+            if (p_id == data::kNone)
+                continue;
             const data::MapPoint* p = map.point(p_id);
-            if (p == nullptr) throw Error(origin + ": corrupt map file: keyframe " + std::to_string(kf_id) + " refers to a missing map point");
+            if (p == nullptr)
+                throw Error(origin + ": corrupt map file: keyframe " + std::to_string(kf_id) +
+                            " refers to a missing map point");
             auto it = p->observations().find(kf_id);
             if (it == p->observations().end() || it->second != static_cast<int>(i)) {
-                throw Error(origin + ": corrupt map file: keyframe " + std::to_string(kf_id) + " and map point " +
-                            std::to_string(p_id) + " disagree");
+                throw Error(origin + ": corrupt map file: keyframe " + std::to_string(kf_id) +
+                            " and map point " + std::to_string(p_id) + " disagree");
             }
             kf->set_point(i, p_id);
         }
@@ -423,7 +474,8 @@ void write_atomically(const std::string& path, const std::vector<std::uint8_t>& 
     name += ".XXXXXX";
     std::string tmp = (dir / name).string();
     const int fd = ::mkstemp(tmp.data());
-    if (fd < 0) throw Error(path + ": cannot create a temporary file beside it: " + std::strerror(errno));
+    if (fd < 0)
+        throw Error(path + ": cannot create a temporary file beside it: " + std::strerror(errno));
     auto fail = [&](const char* what) {
         const int e = errno;
         ::close(fd);
@@ -434,13 +486,16 @@ void write_atomically(const std::string& path, const std::vector<std::uint8_t>& 
     while (done < bytes.size()) {
         const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
         if (n < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             fail("write failed");
         }
         done += static_cast<std::size_t>(n);
     }
-    if (::fchmod(fd, 0644) != 0) fail("cannot set permissions");
-    if (::fsync(fd) != 0) fail("fsync failed");
+    if (::fchmod(fd, 0644) != 0)
+        fail("cannot set permissions");
+    if (::fsync(fd) != 0)
+        fail("fsync failed");
     if (::close(fd) != 0) {
         const int e = errno;
         ::unlink(tmp.c_str());
@@ -466,8 +521,10 @@ void save(const std::string& path, const camera::CameraSettings& settings, const
 RouteMap load(const std::string& path) {
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
-    if (ec) throw Error(path + ": cannot open map file: " + ec.message());
-    if (size > kMaxFileBytes) throw Error(path + ": map file is too large (" + std::to_string(size) + " bytes)");
+    if (ec)
+        throw Error(path + ": cannot open map file: " + ec.message());
+    if (size > kMaxFileBytes)
+        throw Error(path + ": map file is too large (" + std::to_string(size) + " bytes)");
     std::vector<std::uint8_t> bytes(size);
     std::ifstream in(path, std::ios::binary);
     if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {

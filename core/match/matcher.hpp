@@ -25,7 +25,7 @@ struct ProjectedPoint {
     Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // undistorted
     int level = 0;                                    // predicted pyramid level
     feature::Descriptor descriptor{};
-    double radius = 1;                                // search radius, pixels at level 0
+    double radius = 1;  // search radius, pixels at level 0
 };
 
 // For each point, the best feature within its radius (levels level-1..level+1) not already in
@@ -39,8 +39,9 @@ int match_by_projection(const feature::Features& features, const feature::Featur
 // that features followed from frame to frame may move far). Returns for each feature of image 1
 // the index in image 2 or -1.
 std::vector<int> match_in_window(const feature::Features& f1, const feature::Features& f2,
-                                 const feature::FeatureGrid& grid2, const std::vector<Eigen::Vector2d>& search_centres,
-                                 double window, double ratio = 0.9);
+                                 const feature::FeatureGrid& grid2,
+                                 const std::vector<Eigen::Vector2d>& search_centres, double window,
+                                 double ratio = 0.9);
 
 // Pairs (feature of k1, feature of k2), both without a map point, whose descriptors match and whose
 // positions satisfy x2^T F12 x1 = 0 within the level's noise. F12 maps undistorted pixels of k1 to

@@ -10,18 +10,20 @@ namespace blindnav::optimize {
 bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOptions& opts) {
     std::vector<std::array<double, 6>> poses;
     poses.reserve(ba.cameras.size());
-    for (const BaCamera& c : ba.cameras) poses.push_back(to_params(c.world_to_camera));
+    for (const BaCamera& c : ba.cameras)
+        poses.push_back(to_params(c.world_to_camera));
     std::vector<Eigen::Vector3d> points = ba.points;
 
     ceres::Problem problem;
     for (const BaObservation& o : ba.observations) {
-        auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(
-            new ReprojectionCost(o.pixel.x(), o.pixel.y(), std::sqrt(o.information), cam.fx(), cam.fy(), cam.cx(), cam.cy()));
+        auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(new ReprojectionCost(
+            o.pixel.x(), o.pixel.y(), std::sqrt(o.information), cam.fx(), cam.fy(), cam.cx(), cam.cy()));
         problem.AddResidualBlock(cost, opts.robust ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr,
                                  poses[o.camera].data(), points[o.point].data());
     }
     for (std::size_t i = 0; i < ba.cameras.size(); ++i) {
-        if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data())) problem.SetParameterBlockConstant(poses[i].data());
+        if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data()))
+            problem.SetParameterBlockConstant(poses[i].data());
     }
     ceres::Solver::Options options;
     // Dense Schur complement for local windows (tens of cameras), sparse for global adjustment.
@@ -30,9 +32,11 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     options.num_threads = 1;
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
-    if (!summary.IsSolutionUsable()) return false;
+    if (!summary.IsSolutionUsable())
+        return false;
 
-    for (std::size_t i = 0; i < ba.cameras.size(); ++i) ba.cameras[i].world_to_camera = from_params(poses[i].data());
+    for (std::size_t i = 0; i < ba.cameras.size(); ++i)
+        ba.cameras[i].world_to_camera = from_params(poses[i].data());
     ba.points = points;
     for (BaObservation& o : ba.observations) {
         const Eigen::Vector3d pc = ba.cameras[o.camera].world_to_camera * ba.points[o.point];

@@ -33,7 +33,8 @@ struct BaOptions {
     bool robust = true;
 };
 
-// `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the solver failed (the input is then left unchanged).
+// `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the
+// solver failed (the input is then left unchanged).
 bool bundle_adjust(const camera::PinholeCamera& camera, BaProblem& problem, const BaOptions& options = {});
 
 }  // namespace blindnav::optimize

@@ -13,7 +13,7 @@ namespace blindnav::optimize {
 struct PoseObservation {
     Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // undistorted
     Eigen::Vector3d point = Eigen::Vector3d::Zero();  // world
-    double information = 1.0;                          // 1 / sigma^2 of the level
+    double information = 1.0;                         // 1 / sigma^2 of the level
     bool outlier = false;
 };
 

@@ -35,7 +35,8 @@ struct ReprojectionCost {
 
 // Same with the point held fixed (pose-only optimization).
 struct PoseOnlyCost {
-    PoseOnlyCost(double u, double v, double sqrt_info, double fx, double fy, double cx, double cy, const double* xyz)
+    PoseOnlyCost(double u, double v, double sqrt_info, double fx, double fy, double cx, double cy,
+                 const double* xyz)
         : base(u, v, sqrt_info, fx, fy, cx, cy), x(xyz[0]), y(xyz[1]), z(xyz[2]) {}
     template <typename T>
     bool operator()(const T* camera, T* residual) const {

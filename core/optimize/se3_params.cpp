@@ -15,7 +15,8 @@ Eigen::Isometry3d from_params(const double* p) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     const Eigen::Vector3d v(p[0], p[1], p[2]);
     const double angle = v.norm();
-    t.linear() = angle < 1e-15 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
+    t.linear() =
+        angle < 1e-15 ? Eigen::Matrix3d::Identity() : Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
     t.translation() = Eigen::Vector3d(p[3], p[4], p[5]);
     return t;
 }

@@ -16,14 +16,15 @@ struct PlaceCandidate {
 };
 
 class KeyframeDatabase {
-public:
+  public:
     void add(data::KeyframeId kf, BowVector bow);
     // Best `max_results` keyframes by similarity, best first, those below `min_score` left out.
-    std::vector<PlaceCandidate> query(const BowVector& bow, std::size_t max_results, double min_score = 0.0) const;
+    std::vector<PlaceCandidate> query(const BowVector& bow, std::size_t max_results,
+                                      double min_score = 0.0) const;
     std::size_t size() const { return vectors_.size(); }
     const BowVector* vector_of(data::KeyframeId kf) const;
 
-private:
+  private:
     std::unordered_map<data::KeyframeId, BowVector> vectors_;
     std::unordered_map<WordId, std::vector<data::KeyframeId>> inverted_;
 };

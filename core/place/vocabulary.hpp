@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/common/splitmix64.hpp"
 #include "core/feature/features.hpp"
 
 namespace blindnav::place {
@@ -19,16 +20,17 @@ using BowVector = std::vector<std::pair<WordId, double>>;
 
 struct VocabularyOptions {
     int branching = 10;
-    int levels = 4;        // up to branching^levels words
-    int iterations = 8;    // k-majority rounds per node
+    int levels = 4;      // up to branching^levels words
+    int iterations = 8;  // k-majority rounds per node
     std::uint64_t seed = 1;
 };
 
 class Vocabulary {
-public:
+  public:
     Vocabulary() = default;
     // `documents`: the descriptors of each training image (keyframe), for the idf weights.
-    static Vocabulary train(const std::vector<std::vector<feature::Descriptor>>& documents, const VocabularyOptions& options = {});
+    static Vocabulary train(const std::vector<std::vector<feature::Descriptor>>& documents,
+                            const VocabularyOptions& options = {});
 
     bool empty() const { return words_ == 0; }
     std::size_t word_count() const { return words_; }
@@ -41,16 +43,16 @@ public:
 
     bool operator==(const Vocabulary& o) const = default;
 
-private:
+  private:
     struct Node {
         feature::Descriptor centre{};
         std::uint32_t first_child = 0;  // children are contiguous; 0 children: a leaf
         std::uint32_t child_count = 0;
-        std::int32_t word = -1;         // leaves only
+        std::int32_t word = -1;  // leaves only
         bool operator==(const Node& o) const = default;
     };
-    void build(std::uint32_t node, std::vector<const feature::Descriptor*>& members, int level, const VocabularyOptions& options,
-               std::uint64_t& rng);
+    void build(std::uint32_t node, std::vector<const feature::Descriptor*>& members, int level,
+               const VocabularyOptions& options, SplitMix64& rng);
 
     std::vector<Node> nodes_;  // nodes_[0] is the root
     std::vector<double> idf_;  // per word

@@ -8,7 +8,8 @@
 
 namespace blindnav::sim {
 
-CameraEffects::CameraEffects(const camera::PinholeCamera& camera, const EffectSettings& settings, std::uint64_t seed)
+CameraEffects::CameraEffects(const camera::PinholeCamera& camera, const EffectSettings& settings,
+                             std::uint64_t seed)
     : camera_(camera), settings_(settings), seed_(seed) {
     cv::RNG rng(seed * 48271 + 5);
     phase_ = rng.uniform(0.0, 2 * CV_PI);
@@ -38,7 +39,8 @@ void CameraEffects::apply(cv::Mat& bgr, const Eigen::Vector3d& w, std::uint64_t 
         cv::filter2D(bgr, blurred_, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
         std::swap(bgr, blurred_);
     }
-    if (settings_.noise_sigma <= 0) return;
+    if (settings_.noise_sigma <= 0)
+        return;
     // A window of the noise table chosen per frame (hash of seed and index): the same frame always
     // gets the same noise; consecutive frames get unrelated windows.
     std::uint64_t h = (seed_ + 0x9E3779B97F4A7C15ULL) ^ (frame_index * 0xBF58476D1CE4E5B9ULL);

@@ -12,13 +12,13 @@
 namespace blindnav::sim {
 
 struct EffectSettings {
-    double exposure_s = 0.008;   // shutter time for motion blur
-    double noise_sigma = 2.0;    // grey levels
+    double exposure_s = 0.008;     // shutter time for motion blur
+    double noise_sigma = 2.0;      // grey levels
     double exposure_drift = 0.08;  // relative amplitude of the slow gain change
 };
 
 class CameraEffects {
-public:
+  public:
     CameraEffects(const camera::PinholeCamera& camera, const EffectSettings& settings, std::uint64_t seed);
 
     // Brightness gain for the frame at time t (the renderer applies it).
@@ -26,7 +26,7 @@ public:
     // Blur along the image motion of a rotation (camera frame, rad/s), then add noise, in place.
     void apply(cv::Mat& bgr, const Eigen::Vector3d& angular_velocity, std::uint64_t frame_index);
 
-private:
+  private:
     camera::PinholeCamera camera_;
     EffectSettings settings_;
     std::uint64_t seed_;

@@ -12,8 +12,12 @@
 namespace blindnav::sim {
 namespace {
 
-int irange(cv::RNG& rng, int lo, int hi) { return hi <= lo ? lo : rng.uniform(lo, hi); }
-double drange(cv::RNG& rng, double lo, double hi) { return rng.uniform(lo, hi); }
+int irange(cv::RNG& rng, int lo, int hi) {
+    return hi <= lo ? lo : rng.uniform(lo, hi);
+}
+double drange(cv::RNG& rng, double lo, double hi) {
+    return rng.uniform(lo, hi);
+}
 
 // Multiplies the texture by a low-frequency pattern: uneven light and dirt.
 void add_shading(cv::Mat& img, double strength, cv::RNG& rng) {
@@ -44,10 +48,12 @@ void add_marks(cv::Mat& img, double texels_per_metre, double per_square_metre, c
         const int r = std::max(2, static_cast<int>(texels_per_metre * drange(rng, 0.01, 0.06)));
         const int tone = std::clamp(mean + (rng.uniform(0, 2) == 0 ? -1 : 1) * irange(rng, 25, 70), 0, 255);
         switch (irange(rng, 0, 3)) {
-            case 0: cv::circle(img, c, r, cv::Scalar(tone), -1, cv::LINE_AA); break;
+            case 0:
+                cv::circle(img, c, r, cv::Scalar(tone), -1, cv::LINE_AA);
+                break;
             case 1:
-                cv::rectangle(img, c, c + cv::Point(r * irange(rng, 1, 4), r * irange(rng, 1, 3)), cv::Scalar(tone), -1,
-                              cv::LINE_AA);
+                cv::rectangle(img, c, c + cv::Point(r * irange(rng, 1, 4), r * irange(rng, 1, 3)),
+                              cv::Scalar(tone), -1, cv::LINE_AA);
                 break;
             default: {
                 const cv::Point d(irange(rng, -4 * r, 4 * r), irange(rng, -4 * r, 4 * r));
@@ -99,19 +105,22 @@ void add_fixtures(cv::Mat& img, double tpm, cv::RNG& rng) {
         for (double x = drange(rng, 0.3, 2.5); x + 1.0 < width_m; x += drange(rng, 2.5, 5.0)) {
             const int x0 = static_cast<int>(x * tpm), x1 = static_cast<int>((x + 0.9) * tpm);
             const int tone = irange(rng, 40, 200);
-            cv::rectangle(img, {x0 - at_height(0.05), 0}, {x1 + at_height(0.05), at_height(2.1)}, cv::Scalar(irange(rng, 20, 90)), -1);
+            cv::rectangle(img, {x0 - at_height(0.05), 0}, {x1 + at_height(0.05), at_height(2.1)},
+                          cv::Scalar(irange(rng, 20, 90)), -1);
             cv::rectangle(img, {x0, 0}, {x1, at_height(2.05)}, cv::Scalar(tone), -1);
             cv::rectangle(img, {x0 + at_height(0.1), at_height(1.2)}, {x1 - at_height(0.1), at_height(1.9)},
                           cv::Scalar(std::clamp(tone + irange(rng, -40, 40), 0, 255)), at_height(0.015));
             const int hy = at_height(1.0);
-            cv::rectangle(img, {x1 - at_height(0.15), hy}, {x1 - at_height(0.05), hy + at_height(0.03)}, cv::Scalar(220 - tone / 2), -1);
+            cv::rectangle(img, {x1 - at_height(0.15), hy}, {x1 - at_height(0.05), hy + at_height(0.03)},
+                          cv::Scalar(220 - tone / 2), -1);
         }
     }
     for (double x = drange(rng, 0.2, 1.5); x + 0.6 < width_m; x += drange(rng, 1.0, 2.5)) {
         const double y = drange(rng, 1.1, std::max(1.11, std::min(height_m - 0.5, 1.8)));
         const cv::Size size(at_height(drange(rng, 0.2, 0.6)), at_height(drange(rng, 0.15, 0.45)));
         const cv::Rect r(static_cast<int>(x * tpm), at_height(y), size.width, size.height);
-        if ((r & cv::Rect(0, 0, img.cols, img.rows)) != r || r.width < 8 || r.height < 8) continue;
+        if ((r & cv::Rect(0, 0, img.cols, img.rows)) != r || r.width < 8 || r.height < 8)
+            continue;
         img(r).setTo(cv::Scalar(irange(rng, 180, 250)));
         draw_text_block(img, r, tpm, rng);
     }
@@ -124,15 +133,19 @@ void add_poster(cv::Mat& img, const PhotoLibrary& photos, double tpm, cv::RNG& r
     if (photos.empty()) {
         const cv::Size size(std::min(img.cols - 8, static_cast<int>(tpm * drange(rng, 0.3, 0.8))),
                             std::min(img.rows - 8, static_cast<int>(tpm * drange(rng, 0.4, 0.9))));
-        if (size.width < 16 || size.height < 16) return;
-        const cv::Point at(irange(rng, 4, img.cols - size.width - 3), irange(rng, 4, img.rows - size.height - 3));
+        if (size.width < 16 || size.height < 16)
+            return;
+        const cv::Point at(irange(rng, 4, img.cols - size.width - 3),
+                           irange(rng, 4, img.rows - size.height - 3));
         procedural_poster(size, tpm, rng).copyTo(img(cv::Rect(at, size)));
         return;
     }
-    const cv::Mat& src = photos.grey[static_cast<std::size_t>(irange(rng, 0, static_cast<int>(photos.grey.size())))];
+    const cv::Mat& src =
+        photos.grey[static_cast<std::size_t>(irange(rng, 0, static_cast<int>(photos.grey.size())))];
     const int w = std::min(img.cols - 4, static_cast<int>(tpm * drange(rng, 0.4, 1.1)));
     const int h = std::min(img.rows - 4, static_cast<int>(w * drange(rng, 0.6, 1.4)));
-    if (w < 16 || h < 16) return;
+    if (w < 16 || h < 16)
+        return;
     // Crop a random part of the photo with the poster's aspect.
     const double aspect = static_cast<double>(w) / h;
     int cw = src.cols, ch = static_cast<int>(src.cols / aspect);
@@ -148,8 +161,8 @@ void add_poster(cv::Mat& img, const PhotoLibrary& photos, double tpm, cv::RNG& r
     cv::resize(src(crop), poster, cv::Size(w, h), 0, 0, cv::INTER_AREA);
     const cv::Point at(irange(rng, 2, img.cols - w - 1), irange(rng, 2, img.rows - h - 1));
     const int frame = std::max(2, static_cast<int>(tpm * 0.02));
-    cv::rectangle(img, at - cv::Point(frame, frame), at + cv::Point(w + frame, h + frame), cv::Scalar(irange(rng, 10, 80)),
-                  -1);
+    cv::rectangle(img, at - cv::Point(frame, frame), at + cv::Point(w + frame, h + frame),
+                  cv::Scalar(irange(rng, 10, 80)), -1);
     poster.copyTo(img(cv::Rect(at, poster.size())));
 }
 
@@ -171,7 +184,8 @@ cv::Mat brick(cv::Size size, double tpm, cv::RNG& rng) {
         const int shift = (row % 2) * bw / 2 + irange(rng, -2, 3);
         for (int x = -shift; x < size.width; x += bw) {
             const int tone = std::clamp(base + irange(rng, -35, 36), 0, 255);
-            cv::rectangle(img, {x + mortar, y + mortar}, {x + bw - mortar, y + bh - mortar}, cv::Scalar(tone), -1);
+            cv::rectangle(img, {x + mortar, y + mortar}, {x + bw - mortar, y + bh - mortar}, cv::Scalar(tone),
+                          -1);
         }
     }
     return img;
@@ -228,15 +242,21 @@ cv::Mat photo_wall(cv::Size size, double tpm, const PhotoLibrary& photos, cv::RN
     const int cell = std::max(16, static_cast<int>(tpm * drange(rng, 0.6, 1.2)));
     for (int y = 0; y < size.height; y += cell) {
         for (int x = 0; x < size.width; x += cell) {
-            const cv::Mat& src = photos.grey[static_cast<std::size_t>(irange(rng, 0, static_cast<int>(photos.grey.size())))];
+            const cv::Mat& src =
+                photos.grey[static_cast<std::size_t>(irange(rng, 0, static_cast<int>(photos.grey.size())))];
             const int side = std::min({src.cols, src.rows, irange(rng, 80, 400)});
-            const cv::Rect crop(irange(rng, 0, src.cols - side + 1), irange(rng, 0, src.rows - side + 1), side, side);
+            const cv::Rect crop(irange(rng, 0, src.cols - side + 1), irange(rng, 0, src.rows - side + 1),
+                                side, side);
             const cv::Rect dst(x, y, std::min(cell, size.width - x), std::min(cell, size.height - y));
             cv::Mat piece;
             cv::resize(src(crop), piece, cv::Size(cell, cell), 0, 0, cv::INTER_AREA);
-            if (rng.uniform(0, 2) == 1) cv::flip(piece, piece, 1);
+            if (rng.uniform(0, 2) == 1)
+                cv::flip(piece, piece, 1);
             if (const int turn = rng.uniform(0, 4); turn > 0) {
-                cv::rotate(piece, piece, turn == 1 ? cv::ROTATE_90_CLOCKWISE : turn == 2 ? cv::ROTATE_180 : cv::ROTATE_90_COUNTERCLOCKWISE);
+                cv::rotate(piece, piece,
+                           turn == 1   ? cv::ROTATE_90_CLOCKWISE
+                           : turn == 2 ? cv::ROTATE_180
+                                       : cv::ROTATE_90_COUNTERCLOCKWISE);
             }
             piece(cv::Rect(0, 0, dst.width, dst.height)).copyTo(img(dst));
         }
@@ -249,21 +269,31 @@ cv::Mat photo_wall(cv::Size size, double tpm, const PhotoLibrary& photos, cv::RN
 Material parse_material(const std::string& name) {
     for (Material m : {Material::plaster, Material::brick, Material::tiles, Material::wood, Material::paving,
                        Material::concrete, Material::photo_wall, Material::blank}) {
-        if (name == to_string(m)) return m;
+        if (name == to_string(m))
+            return m;
     }
-    throw Error("unknown material \"" + name + "\" (plaster, brick, tiles, wood, paving, concrete, photo, blank)");
+    throw Error("unknown material \"" + name +
+                "\" (plaster, brick, tiles, wood, paving, concrete, photo, blank)");
 }
 
 const char* to_string(Material m) {
     switch (m) {
-        case Material::plaster: return "plaster";
-        case Material::brick: return "brick";
-        case Material::tiles: return "tiles";
-        case Material::wood: return "wood";
-        case Material::paving: return "paving";
-        case Material::concrete: return "concrete";
-        case Material::photo_wall: return "photo";
-        case Material::blank: return "blank";
+        case Material::plaster:
+            return "plaster";
+        case Material::brick:
+            return "brick";
+        case Material::tiles:
+            return "tiles";
+        case Material::wood:
+            return "wood";
+        case Material::paving:
+            return "paving";
+        case Material::concrete:
+            return "concrete";
+        case Material::photo_wall:
+            return "photo";
+        case Material::blank:
+            return "blank";
     }
     return "?";
 }
@@ -278,14 +308,17 @@ PhotoLibrary load_photos(const std::string& dir) {
     for (const auto& e : std::filesystem::directory_iterator(dir)) {
         std::string ext = e.path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-        if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png")) files.push_back(e.path());
+        if (e.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png"))
+            files.push_back(e.path());
     }
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
         cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
-        if (img.empty()) continue;
+        if (img.empty())
+            continue;
         const double s = 1024.0 / std::max(img.cols, img.rows);
-        if (s < 1) cv::resize(img, img, cv::Size(), s, s, cv::INTER_AREA);
+        if (s < 1)
+            cv::resize(img, img, cv::Size(), s, s, cv::INTER_AREA);
         cv::Mat grey;
         cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
         lib.colour.push_back(img);
@@ -299,12 +332,13 @@ cv::Mat fractal_noise(cv::Size size, double base_cell, int octaves, cv::RNG& rng
     cv::Mat acc = cv::Mat::zeros(size, CV_32F);
     double amplitude = 1.0, total = 0.0, cell = std::max(2.0, base_cell);
     for (int o = 0; o < octaves && cell >= 1.0; ++o) {
-        const cv::Size grid(std::max(2, static_cast<int>(size.width / cell) + 2), std::max(2, static_cast<int>(size.height / cell) + 2));
+        const cv::Size grid(std::max(2, static_cast<int>(size.width / cell) + 2),
+                            std::max(2, static_cast<int>(size.height / cell) + 2));
         cv::Mat g(grid, CV_32F);
         rng.fill(g, cv::RNG::UNIFORM, 0.0, 1.0);
         cv::Mat up;
-        cv::resize(g, up, cv::Size(static_cast<int>(grid.width * cell), static_cast<int>(grid.height * cell)), 0, 0,
-                   cv::INTER_CUBIC);
+        cv::resize(g, up, cv::Size(static_cast<int>(grid.width * cell), static_cast<int>(grid.height * cell)),
+                   0, 0, cv::INTER_CUBIC);
         acc += amplitude * up(cv::Rect(0, 0, size.width, size.height));
         total += amplitude;
         amplitude *= 0.55;
@@ -316,24 +350,41 @@ cv::Mat fractal_noise(cv::Size size, double base_cell, int octaves, cv::RNG& rng
     return clipped;
 }
 
-cv::Mat make_material(Material m, cv::Size size, double tpm, const PhotoLibrary& photos, cv::RNG& rng, bool posters) {
+cv::Mat make_material(Material m, cv::Size size, double tpm, const PhotoLibrary& photos, cv::RNG& rng,
+                      bool posters) {
     cv::Mat img;
     switch (m) {
-        case Material::blank: return cv::Mat(size, CV_8U, cv::Scalar(irange(rng, 150, 200)));
-        case Material::plaster: img = plaster(size, tpm, rng); break;
-        case Material::brick: img = brick(size, tpm, rng); break;
-        case Material::tiles: img = tiles(size, tpm, rng); break;
-        case Material::wood: img = wood(size, tpm, rng); break;
-        case Material::paving: img = paving(size, tpm, rng); break;
-        case Material::concrete: img = plaster(size, tpm * 0.5, rng); break;
-        case Material::photo_wall: img = photo_wall(size, tpm, photos, rng); break;
+        case Material::blank:
+            return cv::Mat(size, CV_8U, cv::Scalar(irange(rng, 150, 200)));
+        case Material::plaster:
+            img = plaster(size, tpm, rng);
+            break;
+        case Material::brick:
+            img = brick(size, tpm, rng);
+            break;
+        case Material::tiles:
+            img = tiles(size, tpm, rng);
+            break;
+        case Material::wood:
+            img = wood(size, tpm, rng);
+            break;
+        case Material::paving:
+            img = paving(size, tpm, rng);
+            break;
+        case Material::concrete:
+            img = plaster(size, tpm * 0.5, rng);
+            break;
+        case Material::photo_wall:
+            img = photo_wall(size, tpm, photos, rng);
+            break;
     }
     add_marks(img, tpm, m == Material::photo_wall ? 1.0 : 6.0, rng);
     if (posters) {
         add_fixtures(img, tpm, rng);
         const double area = size.area() / (tpm * tpm);
         const int count = static_cast<int>(area / drange(rng, 1.5, 3.0));
-        for (int i = 0; i < count; ++i) add_poster(img, photos, tpm, rng);
+        for (int i = 0; i < count; ++i)
+            add_poster(img, photos, tpm, rng);
     }
     add_shading(img, 0.25, rng);
     add_speckle(img, 4.0, rng);

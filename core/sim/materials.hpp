@@ -30,8 +30,8 @@ PhotoLibrary load_photos(const std::string& dir);
 // physical scale of bricks, tiles and posters. Photos, when present, are mixed in as posters,
 // crops and stains; without them the result is procedural only (and still deterministic).
 // `posters`: hang framed photo crops (walls); floors and ceilings get none.
-cv::Mat make_material(Material m, cv::Size size, double texels_per_metre, const PhotoLibrary& photos, cv::RNG& rng,
-                      bool posters = true);
+cv::Mat make_material(Material m, cv::Size size, double texels_per_metre, const PhotoLibrary& photos,
+                      cv::RNG& rng, bool posters = true);
 
 // Fractal value noise in [0, 1] (sum of octaves of smoothly upsampled random grids).
 cv::Mat fractal_noise(cv::Size size, double base_cell, int octaves, cv::RNG& rng);

@@ -36,7 +36,8 @@ inline void sample_level(const cv::Mat& level, float scale, float s, float t, fl
     const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
     const int dx = w > 1 ? C : 0;
     const std::size_t step = h > 1 ? level.step[0] : 0;
-    const std::uint8_t* p = level.data + static_cast<std::size_t>(y0) * level.step[0] + static_cast<std::size_t>(x0) * C;
+    const std::uint8_t* p =
+        level.data + static_cast<std::size_t>(y0) * level.step[0] + static_cast<std::size_t>(x0) * C;
     for (int c = 0; c < C; ++c) {
         const float top = p[c] + fx * (static_cast<float>(p[c + dx]) - p[c]);
         const float bottom = p[step + c] + fx * (static_cast<float>(p[step + c + dx]) - p[step + c]);
@@ -59,7 +60,8 @@ inline void sample(const MipTexture& tex, float s, float t, float footprint2, fl
     if (f > 0.01f && l0 + 1 < tex.level_count()) {
         float next[C];
         sample_level<C>(tex.level(l0 + 1), scale0 * 0.5f, s, t, next);
-        for (int c = 0; c < C; ++c) out[c] += f * (next[c] - out[c]);
+        for (int c = 0; c < C; ++c)
+            out[c] += f * (next[c] - out[c]);
     }
 }
 
@@ -76,7 +78,8 @@ int clip_and_project(const std::array<Eigen::Vector3d, 4>& in, const camera::Pin
         const Eigen::Vector3d& a = in[static_cast<std::size_t>(i)];
         const Eigen::Vector3d& b = in[static_cast<std::size_t>((i + 1) % 4)];
         const bool a_in = a.z() >= kNearPlane, b_in = b.z() >= kNearPlane;
-        if (a_in) clipped[static_cast<std::size_t>(n++)] = a;
+        if (a_in)
+            clipped[static_cast<std::size_t>(n++)] = a;
         if (a_in != b_in) {
             const double u = (kNearPlane - a.z()) / (b.z() - a.z());
             clipped[static_cast<std::size_t>(n++)] = a + u * (b - a);
@@ -84,7 +87,8 @@ int clip_and_project(const std::array<Eigen::Vector3d, 4>& in, const camera::Pin
     }
     for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d& p = clipped[static_cast<std::size_t>(i)];
-        out[static_cast<std::size_t>(i)] = {cam.fx() * p.x() / p.z() + cam.cx(), cam.fy() * p.y() / p.z() + cam.cy()};
+        out[static_cast<std::size_t>(i)] = {cam.fx() * p.x() / p.z() + cam.cx(),
+                                            cam.fy() * p.y() / p.z() + cam.cy()};
     }
     return n;
 }
@@ -120,11 +124,14 @@ void Renderer::render(const Eigen::Isometry3d& camera_to_world, RenderTarget& ta
     }
     render_ideal(camera_to_world, ideal_, gain);
     cv::remap(ideal_.bgr, target.bgr, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::remap(ideal_.surface_ids, target.surface_ids, map_x_, map_y_, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
-    cv::remap(ideal_.inverse_depth, target.inverse_depth, map_x_, map_y_, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+    cv::remap(ideal_.surface_ids, target.surface_ids, map_x_, map_y_, cv::INTER_NEAREST,
+              cv::BORDER_REPLICATE);
+    cv::remap(ideal_.inverse_depth, target.inverse_depth, map_x_, map_y_, cv::INTER_NEAREST,
+              cv::BORDER_REPLICATE);
 }
 
-void Renderer::render_ideal(const Eigen::Isometry3d& camera_to_world, RenderTarget& target, float gain) const {
+void Renderer::render_ideal(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
+                            float gain) const {
     const int w = camera_.width(), h = camera_.height();
     target.bgr.create(h, w, CV_8UC3);
     target.surface_ids.create(h, w, CV_16UC1);
@@ -143,8 +150,10 @@ void Renderer::draw_background(const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr, 
     for (int y = 0; y < bgr.rows; ++y) {
         const Eigen::Vector3d ray = (ray_matrix * Eigen::Vector3d(camera_.cx(), y, 1)).normalized();
         const float u = static_cast<float>(std::clamp(ray.y(), 0.0, 1.0));
-        const Eigen::Vector3f c = gain * (world_.background_bottom + u * (world_.background_top - world_.background_bottom));
-        const cv::Vec3b v(cv::saturate_cast<uchar>(c.x()), cv::saturate_cast<uchar>(c.y()), cv::saturate_cast<uchar>(c.z()));
+        const Eigen::Vector3f c =
+            gain * (world_.background_bottom + u * (world_.background_top - world_.background_bottom));
+        const cv::Vec3b v(cv::saturate_cast<uchar>(c.x()), cv::saturate_cast<uchar>(c.y()),
+                          cv::saturate_cast<uchar>(c.z()));
         bgr.row(y).setTo(cv::Scalar(v[0], v[1], v[2]));
     }
 }
@@ -160,7 +169,8 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
         return;  // seen edge-on
     }
     std::array<Eigen::Vector3d, 4> corners;
-    for (int i = 0; i < 4; ++i) corners[static_cast<std::size_t>(i)] = world_to_camera * (s.corner(i) - c);
+    for (int i = 0; i < 4; ++i)
+        corners[static_cast<std::size_t>(i)] = world_to_camera * (s.corner(i) - c);
     std::array<Vertex, 8> poly;
     const int count = clip_and_project(corners, camera_, poly);
     if (count < 3) {
@@ -184,8 +194,10 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
     //   W(p) = n . ray(p);  depth = k / W;  s = S(p) / W;  t = T(p) / W   (texels)
     const double rho = s.texels_per_metre;
     const Eigen::Vector3d form_w = ray_matrix.transpose() * n;
-    const Eigen::Vector3d form_s = rho * ((c - s.origin).dot(s.u_axis) * form_w + k * (ray_matrix.transpose() * s.u_axis));
-    const Eigen::Vector3d form_t = rho * ((c - s.origin).dot(s.v_axis) * form_w + k * (ray_matrix.transpose() * s.v_axis));
+    const Eigen::Vector3d form_s =
+        rho * ((c - s.origin).dot(s.u_axis) * form_w + k * (ray_matrix.transpose() * s.u_axis));
+    const Eigen::Vector3d form_t =
+        rho * ((c - s.origin).dot(s.v_axis) * form_w + k * (ray_matrix.transpose() * s.v_axis));
     const float inv_k = static_cast<float>(1.0 / k);
     const float wx = static_cast<float>(form_w.x()), wy = static_cast<float>(form_w.y());
     const float sx = static_cast<float>(form_s.x()), sy = static_cast<float>(form_s.y());
@@ -213,7 +225,8 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
         }
         const int x_begin = std::max(0, static_cast<int>(std::ceil(xl)));
         const int x_end = std::min(w - 1, static_cast<int>(std::floor(xr)));
-        if (x_begin > x_end) continue;
+        if (x_begin > x_end)
+            continue;
 
         const Eigen::Vector3d p0(x_begin, y, 1);
         float fw = static_cast<float>(form_w.dot(p0));
@@ -224,7 +237,8 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
         std::uint16_t* ids = target.surface_ids.ptr<std::uint16_t>(y) + x_begin;
         for (int x = x_begin; x <= x_end; ++x, fw += wx, fs += sx, ft += tx, out += 3, ++zbuf, ++ids) {
             const float inv_depth = fw * inv_k;
-            if (!(inv_depth > *zbuf)) continue;
+            if (!(inv_depth > *zbuf))
+                continue;
             const float rw = 1.0f / fw;
             const float su = fs * rw, tv = ft * rw;
             // Texel footprint of this pixel from the derivatives of s and t (for the mip level).

@@ -18,7 +18,7 @@ struct RenderTarget {
 };
 
 class Renderer {
-public:
+  public:
     // The world must outlive the renderer. A camera with distortion renders the ideal image and
     // then warps it through the distortion model.
     Renderer(const World& world, const camera::PinholeCamera& camera);
@@ -29,17 +29,17 @@ public:
 
     const camera::PinholeCamera& camera() const { return camera_; }
 
-private:
+  private:
     void render_ideal(const Eigen::Isometry3d& camera_to_world, RenderTarget& target, float gain) const;
     void draw_background(const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr, float gain) const;
-    void draw_surface(std::size_t index, const Eigen::Isometry3d& camera_to_world, const Eigen::Matrix3d& ray_matrix,
-                      RenderTarget& target, float gain) const;
+    void draw_surface(std::size_t index, const Eigen::Isometry3d& camera_to_world,
+                      const Eigen::Matrix3d& ray_matrix, RenderTarget& target, float gain) const;
 
     const World& world_;
     camera::PinholeCamera camera_;
     Eigen::Matrix3d k_inverse_;
-    cv::Mat map_x_, map_y_;           // distortion warp (empty without distortion)
-    mutable RenderTarget ideal_;      // scratch for the distortion warp
+    cv::Mat map_x_, map_y_;       // distortion warp (empty without distortion)
+    mutable RenderTarget ideal_;  // scratch for the distortion warp
 };
 
 }  // namespace blindnav::sim

@@ -15,19 +15,25 @@ const std::vector<std::string>& route_names() {
 std::vector<Eigen::Vector2d> named_route(const std::string& name) {
     // Ground points (x, z). Facing +z at the start the right hand is -x, so a "right" turn goes
     // towards -x.
-    if (name == "straight") return {{0, 0}, {0, 11}};
-    if (name == "L") return {{0, 0}, {0, 6}, {-5, 6}};                      // right turn
-    if (name == "U") return {{0, 0}, {0, 4}, {-3, 4}, {-3, 0}};             // two right turns
-    if (name == "square") return {{0, 0}, {0, 4}, {-4, 4}, {-4, 0}, {0, 0}};  // loop, 16 m
+    if (name == "straight")
+        return {{0, 0}, {0, 11}};
+    if (name == "L")
+        return {{0, 0}, {0, 6}, {-5, 6}};  // right turn
+    if (name == "U")
+        return {{0, 0}, {0, 4}, {-3, 4}, {-3, 0}};  // two right turns
+    if (name == "square")
+        return {{0, 0}, {0, 4}, {-4, 4}, {-4, 0}, {0, 0}};  // loop, 16 m
     if (name == "zigzag") {
         return {{0, 0}, {0, 2.5}, {1.6, 4.4}, {1.6, 6.6}, {0, 8.5}, {0, 11}};  // left-right-right-left
     }
     throw Error("unknown route \"" + name + "\" (straight, L, U, square, zigzag, or --scene FILE)");
 }
 
-std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& route, double radius, double step) {
+std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& route, double radius,
+                                          double step) {
     std::vector<Eigen::Vector2d> coarse;
-    if (route.size() < 2) return route;
+    if (route.size() < 2)
+        return route;
     coarse.push_back(route.front());
     for (std::size_t i = 1; i + 1 < route.size(); ++i) {
         const Eigen::Vector2d a = route[i - 1], b = route[i], c = route[i + 1];
@@ -43,7 +49,8 @@ std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& ro
         const double r = tangent / std::tan(turn / 2);
         const Eigen::Vector2d p_in = b - tangent * d_in;
         const double cross = d_in.x() * d_out.y() - d_in.y() * d_out.x();
-        const Eigen::Vector2d normal = cross > 0 ? Eigen::Vector2d(-d_in.y(), d_in.x()) : Eigen::Vector2d(d_in.y(), -d_in.x());
+        const Eigen::Vector2d normal =
+            cross > 0 ? Eigen::Vector2d(-d_in.y(), d_in.x()) : Eigen::Vector2d(d_in.y(), -d_in.x());
         const Eigen::Vector2d centre = p_in + r * normal;
         const int n = std::max(4, static_cast<int>(std::ceil(r * turn / step)));
         const Eigen::Vector2d start = p_in - centre;
@@ -69,7 +76,8 @@ std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& ro
         }
         carry = len - (at - step);
     }
-    if ((out.back() - coarse.back()).norm() > 1e-6) out.push_back(coarse.back());
+    if ((out.back() - coarse.back()).norm() > 1e-6)
+        out.push_back(coarse.back());
     return out;
 }
 

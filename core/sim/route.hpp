@@ -15,6 +15,7 @@ const std::vector<std::string>& route_names();
 
 // Replaces each inner corner by a circular arc (radius limited by the neighbouring segments) and
 // samples the result every `step` metres: the path a walker's feet take round a corner.
-std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& route, double radius, double step);
+std::vector<Eigen::Vector2d> rounded_path(const std::vector<Eigen::Vector2d>& route, double radius,
+                                          double step);
 
 }  // namespace blindnav::sim

@@ -24,9 +24,9 @@ struct ExtraSurface {
 };
 
 struct Excursion {
-    double start_s = 0;     // arc length along the route where the walker starts stepping aside
-    double duration = 3;    // seconds, out and back
-    double offset = 1.0;    // metres; > 0 to the right of the direction of travel
+    double start_s = 0;   // arc length along the route where the walker starts stepping aside
+    double duration = 3;  // seconds, out and back
+    double offset = 1.0;  // metres; > 0 to the right of the direction of travel
 };
 
 struct WalkerSpec {
@@ -43,7 +43,7 @@ struct SceneSpec {
     double wall_height = 2.6;
     bool ceiling = true;
     double eye_height = 1.6;
-    bool texture_poor = false;                 // blank surfaces (a test of texture-poor places)
+    bool texture_poor = false;  // blank surfaces (a test of texture-poor places)
     std::vector<ExtraSurface> extra_surfaces;
     std::optional<std::vector<Obstacle>> obstacles;  // navigate pass; placed automatically when unset
     WalkerSpec walker;

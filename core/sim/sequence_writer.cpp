@@ -1,10 +1,10 @@
 #include "core/sim/sequence_writer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <chrono>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -20,18 +20,24 @@ namespace {
 
 using nlohmann::ordered_json;
 
-double r6(double v) { return std::round(v * 1e6) / 1e6; }
-ordered_json ground(const Eigen::Vector2d& g) { return {r6(g.x()), r6(g.y())}; }
+double r6(double v) {
+    return std::round(v * 1e6) / 1e6;
+}
+ordered_json ground(const Eigen::Vector2d& g) {
+    return {r6(g.x()), r6(g.y())};
+}
 
 ordered_json conventions() {
     return {{"world", "right-handed, y up, floor at y = 0, metres; ground points are (x, z)"},
-            {"camera", "x right, y down, z forward; groundtruth.txt is camera-to-world (TUM: t tx ty tz qx qy qz qw)"},
+            {"camera",
+             "x right, y down, z forward; groundtruth.txt is camera-to-world (TUM: t tx ty tz qx qy qz qw)"},
             {"right_hand", "facing ground direction (fx, fz), the right hand points to (-fz, fx)"},
             {"angles", "degrees, positive when the route lies to the walker's right"},
             {"lateral_m", "ground-plane distance from the record pass's camera path"},
             {"off_route_threshold_m", 0.60},
             {"look_ahead_m", 1.5},
-            {"obstacle_distance_m", "horizontal distance from the camera centre to the nearest point of the board"}};
+            {"obstacle_distance_m",
+             "horizontal distance from the camera centre to the nearest point of the board"}};
 }
 
 ordered_json header(const Simulation& sim, Pass pass) {
@@ -46,26 +52,34 @@ ordered_json header(const Simulation& sim, Pass pass) {
     j["kind"] = spec.outdoor ? "outdoor" : "indoor";
     j["eye_height"] = spec.eye_height;
     j["fps"] = cam.fps;
-    j["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx}, {"fy", cam.fy},
-                   {"k1", cam.distortion.k1}, {"k2", cam.distortion.k2}};
+    j["camera"] = {{"width", cam.width}, {"height", cam.height},    {"fx", cam.fx},
+                   {"fy", cam.fy},       {"k1", cam.distortion.k1}, {"k2", cam.distortion.k2}};
     ordered_json route = ordered_json::array();
-    for (const auto& p : spec.route) route.push_back(ground(p));
+    for (const auto& p : spec.route)
+        route.push_back(ground(p));
     j["route"] = route;
     j["route_length_m"] = r6(geometry::Polyline2d(spec.route).length());
     ordered_json recorded = ordered_json::array();
-    for (const auto& p : sim.recorded_path().points()) recorded.push_back(ground(p));
+    for (const auto& p : sim.recorded_path().points())
+        recorded.push_back(ground(p));
     j["recorded_path"] = recorded;
     ordered_json obstacles = ordered_json::array();
     ordered_json excursions = ordered_json::array();
     if (pass == Pass::navigate) {
         for (std::size_t i = 0; i < sim.obstacles().size(); ++i) {
             const Obstacle& o = sim.obstacles()[i];
-            obstacles.push_back({{"id", i}, {"class", o.label}, {"photo", o.photo}, {"position", ground(o.centre)},
-                                 {"facing", ground(o.facing)}, {"width", r6(o.width)}, {"height", r6(o.height)},
+            obstacles.push_back({{"id", i},
+                                 {"class", o.label},
+                                 {"photo", o.photo},
+                                 {"position", ground(o.centre)},
+                                 {"facing", ground(o.facing)},
+                                 {"width", r6(o.width)},
+                                 {"height", r6(o.height)},
                                  {"on_route", o.on_route}});
         }
         for (const Excursion& e : sim.plan(pass).excursions) {
-            excursions.push_back({{"start_m", r6(e.start_s)}, {"duration_s", r6(e.duration)}, {"offset_m", r6(e.offset)}});
+            excursions.push_back(
+                {{"start_m", r6(e.start_s)}, {"duration_s", r6(e.duration)}, {"offset_m", r6(e.offset)}});
         }
     }
     j["obstacles"] = obstacles;
@@ -95,13 +109,14 @@ ordered_json frame_json(std::size_t i, const RenderedFrame& f, const Simulation&
 // PNG encoding takes longer than rendering: a second thread encodes while the first renders,
 // fed through the project's ring buffer (reject policy: the renderer waits, nothing is dropped).
 class ImageWriterThread {
-public:
+  public:
     ImageWriterThread() : queue_(16, Overflow::reject), thread_([this] { run(); }) {}
     ~ImageWriterThread() { finish(); }
 
     void write(std::string path, cv::Mat image) {
         Job job{std::move(path), std::move(image)};
-        while (!queue_.push(job)) std::this_thread::yield();
+        while (!queue_.push(job))
+            std::this_thread::yield();
     }
     // Waits for every queued image; throws the first write error.
     void finish() {
@@ -116,7 +131,7 @@ public:
         }
     }
 
-private:
+  private:
     struct Job {
         std::string path;
         cv::Mat image;
@@ -126,11 +141,13 @@ private:
         for (;;) {
             auto job = queue_.pop();
             if (!job) {
-                if (done_.load(std::memory_order_acquire) && queue_.size_approx() == 0) return;
+                if (done_.load(std::memory_order_acquire) && queue_.size_approx() == 0)
+                    return;
                 std::this_thread::sleep_for(std::chrono::microseconds(200));
                 continue;
             }
-            if (error_.empty() && !cv::imwrite(job->path, job->image, png)) error_ = job->path + ": cannot write image";
+            if (error_.empty() && !cv::imwrite(job->path, job->image, png))
+                error_ = job->path + ": cannot write image";
         }
     }
     RingBuffer<Job> queue_;
@@ -145,7 +162,8 @@ void write_pass(Simulation& sim, Pass pass, const std::string& dir, const WriteO
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(fs::path(dir) / "rgb", ec);
-    if (ec) throw Error(dir + ": cannot create folder (" + ec.message() + ")");
+    if (ec)
+        throw Error(dir + ": cannot create folder (" + ec.message() + ")");
 
     camera::CameraSettings settings;
     settings.camera = sim.camera().pinhole();
@@ -163,21 +181,25 @@ void write_pass(Simulation& sim, Pass pass, const std::string& dir, const WriteO
         const RenderedFrame f = sim.frame(pass, i);
         char name[32];
         std::snprintf(name, sizeof name, "rgb/%06zu.png", i);
-        if (options.images) images.write((fs::path(dir) / name).string(), f.bgr);
+        if (options.images)
+            images.write((fs::path(dir) / name).string(), f.bgr);
         char stamp[32];
         std::snprintf(stamp, sizeof stamp, "%.6f", f.t);
         index << stamp << " " << name << "\n";
         gt.push_back({f.t, f.camera_to_world});
         frames.push_back(frame_json(i, f, sim));
-        if (options.progress) options.progress(i + 1, total);
+        if (options.progress)
+            options.progress(i + 1, total);
     }
     images.finish();
-    if (!index) throw Error(dir + "/rgb.txt: write failed");
+    if (!index)
+        throw Error(dir + "/rgb.txt: write failed");
     io::write_tum((fs::path(dir) / "groundtruth.txt").string(), gt);
     scene["frames"] = frames;
     std::ofstream out(fs::path(dir) / "scene.json");
     out << scene.dump(1) << "\n";
-    if (!out) throw Error(dir + "/scene.json: write failed");
+    if (!out)
+        throw Error(dir + "/scene.json: write failed");
 }
 
 }  // namespace blindnav::sim

@@ -21,7 +21,8 @@ struct Corner {
     double outside;  // sign of a lateral offset away from the inside of the turn
 };
 
-std::vector<Corner> corners_of(const std::vector<Eigen::Vector2d>& route, const geometry::Polyline2d& centre) {
+std::vector<Corner> corners_of(const std::vector<Eigen::Vector2d>& route,
+                               const geometry::Polyline2d& centre) {
     std::vector<Corner> out;
     for (std::size_t i = 1; i + 1 < route.size(); ++i) {
         const double turn = geometry::signed_angle_right(route[i] - route[i - 1], route[i + 1] - route[i]);
@@ -33,8 +34,8 @@ std::vector<Corner> corners_of(const std::vector<Eigen::Vector2d>& route, const 
 // Excursions of 0.8-1.2 m (indoors: as far as the corridor allows) lasting 2-4 s, after the
 // first 2.5 m and before the last 1.5 m. One that spans a corner swings to the outside of the
 // turn, as people cut no corners when stepping round something.
-std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Polyline2d& centre, double speed,
-                                       cv::RNG& rng) {
+std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Polyline2d& centre,
+                                       double speed, cv::RNG& rng) {
     const double length = centre.length();
     const std::vector<Corner> corners = corners_of(spec.route, centre);
     const int wanted = std::max(1, static_cast<int>(length / 7.0));
@@ -46,35 +47,42 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
         double side = rng.uniform(0, 2) == 0 ? -1.0 : 1.0;
         e.start_s = rng.uniform(2.5, std::max(2.51, length - 1.5 - e.duration * speed));
         const double end = e.start_s + e.duration * speed;
-        if (end > length - 1.5) continue;
+        if (end > length - 1.5)
+            continue;
         bool ok = true;
         for (const Corner& c : corners) {
             if (c.s > e.start_s - 0.8 && c.s < end + 0.8) {
-                if (c.s > e.start_s - 0.8 && c.s < e.start_s + 0.8 * speed) ok = false;  // not while stepping out
+                if (c.s > e.start_s - 0.8 && c.s < e.start_s + 0.8 * speed)
+                    ok = false;  // not while stepping out
                 side = c.outside;
             }
         }
         for (const Corner& c : corners) {
-            if (c.s > e.start_s - 0.8 && c.s < end + 0.8 && c.outside != side) ok = false;
+            if (c.s > e.start_s - 0.8 && c.s < end + 0.8 && c.outside != side)
+                ok = false;
         }
         for (const Excursion& o : out) {
             const double o_end = o.start_s + o.duration * speed;
             ok = ok && (end + 1.5 < o.start_s || e.start_s > o_end + 1.5);
         }
-        if (!ok) continue;
+        if (!ok)
+            continue;
         e.offset = side * rng.uniform(0.8, std::max(0.81, max_offset));
         out.push_back(e);
     }
-    std::sort(out.begin(), out.end(), [](const Excursion& a, const Excursion& b) { return a.start_s < b.start_s; });
+    std::sort(out.begin(), out.end(),
+              [](const Excursion& a, const Excursion& b) { return a.start_s < b.start_s; });
     return out;
 }
 
 std::vector<std::string> obstacle_photos(const PhotoLibrary& photos) {
     std::vector<std::string> out;
     for (const char* name : {"person.jpg", "dog.jpg", "horses.jpg"}) {
-        if (std::find(photos.names.begin(), photos.names.end(), name) != photos.names.end()) out.push_back(name);
+        if (std::find(photos.names.begin(), photos.names.end(), name) != photos.names.end())
+            out.push_back(name);
     }
-    if (out.empty() && !photos.empty()) out = photos.names;
+    if (out.empty() && !photos.empty())
+        out = photos.names;
     return out;
 }
 
@@ -113,8 +121,10 @@ std::vector<Obstacle> place_obstacles(const SceneSpec& spec, const WalkPlan& pla
         for (const Excursion& e : plan.excursions) {
             clear = clear && (s < e.start_s - 1.5 || s > e.start_s + e.duration * plan.style.speed + 1.5);
         }
-        for (const Corner& c : corners) clear = clear && std::abs(c.s - s) > 1.2;
-        if (!clear) continue;
+        for (const Corner& c : corners)
+            clear = clear && std::abs(c.s - s) > 1.2;
+        if (!clear)
+            continue;
         out.push_back(make(s, rng.uniform(0, 2) == 0 ? -side_lateral : side_lateral, false));
         last = s;
     }
@@ -122,14 +132,18 @@ std::vector<Obstacle> place_obstacles(const SceneSpec& spec, const WalkPlan& pla
 }
 
 void validate_route(const SceneSpec& spec) {
-    if (spec.route.size() < 2) throw Error("scene \"" + spec.name + "\": a route needs at least two points");
+    if (spec.route.size() < 2)
+        throw Error("scene \"" + spec.name + "\": a route needs at least two points");
     const geometry::Polyline2d line(spec.route);
-    if (line.length() < 2.0) throw Error("scene \"" + spec.name + "\": the route is shorter than 2 m");
+    if (line.length() < 2.0)
+        throw Error("scene \"" + spec.name + "\": the route is shorter than 2 m");
 }
 
 }  // namespace
 
-const char* to_string(Pass pass) { return pass == Pass::record ? "record" : "navigate"; }
+const char* to_string(Pass pass) {
+    return pass == Pass::record ? "record" : "navigate";
+}
 
 camera::PinholeCamera SimCamera::pinhole() const {
     return camera::PinholeCamera(fx, fy, (width - 1) / 2.0, (height - 1) / 2.0, width, height, distortion);
@@ -146,19 +160,23 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
 
     record_plan_.centre = centre;
     record_plan_.style = HeadStyle::random(spec_.seed * 2);
-    if (spec_.walker.record_speed) record_plan_.style.speed = *spec_.walker.record_speed;
+    if (spec_.walker.record_speed)
+        record_plan_.style.speed = *spec_.walker.record_speed;
     record_plan_.eye_height = spec_.eye_height;
     record_plan_.fps = camera_.fps;
     record_samples_ = walk(record_plan_);
     std::vector<Eigen::Vector2d> track;
-    for (const WalkSample& w : record_samples_) track.push_back(geometry::to_ground(w.camera_to_world.translation()));
+    for (const WalkSample& w : record_samples_)
+        track.push_back(geometry::to_ground(w.camera_to_world.translation()));
     recorded_path_ = geometry::Polyline2d(track);
 
     navigate_plan_ = record_plan_;
     navigate_plan_.style = HeadStyle::random(spec_.seed * 2 + 1);
-    if (spec_.walker.navigate_speed) navigate_plan_.style.speed = *spec_.walker.navigate_speed;
-    navigate_plan_.excursions = spec_.walker.excursions ? *spec_.walker.excursions
-                                                        : draw_excursions(spec_, centre, navigate_plan_.style.speed, rng);
+    if (spec_.walker.navigate_speed)
+        navigate_plan_.style.speed = *spec_.walker.navigate_speed;
+    navigate_plan_.excursions = spec_.walker.excursions
+                                    ? *spec_.walker.excursions
+                                    : draw_excursions(spec_, centre, navigate_plan_.style.speed, rng);
     if (spec_.walker.start_offset) {
         navigate_plan_.start_offset = *spec_.walker.start_offset;
     } else {
@@ -169,7 +187,8 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
 
     record_world_ = build_structure(spec_, photos);
     navigate_world_ = record_world_;
-    add_obstacles(navigate_world_, spec_.obstacles ? *spec_.obstacles : place_obstacles(spec_, navigate_plan_, photos, rng),
+    add_obstacles(navigate_world_,
+                  spec_.obstacles ? *spec_.obstacles : place_obstacles(spec_, navigate_plan_, photos, rng),
                   photos, spec_.seed);
     record_renderer_ = std::make_unique<Renderer>(record_world_, camera_.pinhole());
     navigate_renderer_ = std::make_unique<Renderer>(navigate_world_, camera_.pinhole());
@@ -183,7 +202,8 @@ FrameLabel Simulation::label(const Eigen::Isometry3d& camera_to_world, double ro
                              const RenderTarget* rendered) const {
     FrameLabel l;
     const Eigen::Vector2d g = geometry::to_ground(camera_to_world.translation());
-    const geometry::PolylineProjection p = recorded_path_.project_within(g, route_s_hint - 3.0, route_s_hint + 3.0);
+    const geometry::PolylineProjection p =
+        recorded_path_.project_within(g, route_s_hint - 3.0, route_s_hint + 3.0);
     l.lateral_m = p.distance;
     l.signed_lateral_m = p.signed_offset;
     l.off_route = p.distance > kOffRouteMetres;
@@ -192,20 +212,25 @@ FrameLabel Simulation::label(const Eigen::Isometry3d& camera_to_world, double ro
     const Eigen::Vector2d to_target = target - g;
     if (to_target.norm() > 1e-6) {
         l.angle_to_route_deg =
-            geometry::signed_angle_right(geometry::ground_heading(camera_to_world), to_target) * 180.0 / std::numbers::pi;
+            geometry::signed_angle_right(geometry::ground_heading(camera_to_world), to_target) * 180.0 /
+            std::numbers::pi;
     }
-    if (rendered == nullptr) return l;
+    if (rendered == nullptr)
+        return l;
 
     const World& world = navigate_world_;
     std::vector<ObstacleInView> seen(world.obstacles.size());
-    std::vector<int> min_x(seen.size(), 1 << 30), min_y(seen.size(), 1 << 30), max_x(seen.size(), -1), max_y(seen.size(), -1);
+    std::vector<int> min_x(seen.size(), 1 << 30), min_y(seen.size(), 1 << 30), max_x(seen.size(), -1),
+        max_y(seen.size(), -1);
     const cv::Mat& ids = rendered->surface_ids;
     for (int y = 0; y < ids.rows; ++y) {
         const std::uint16_t* row = ids.ptr<std::uint16_t>(y);
         for (int x = 0; x < ids.cols; ++x) {
-            if (row[x] == 0) continue;
+            if (row[x] == 0)
+                continue;
             const int o = world.surfaces[row[x] - 1u].obstacle;
-            if (o < 0) continue;
+            if (o < 0)
+                continue;
             const auto k = static_cast<std::size_t>(o);
             ++seen[k].visible_pixels;
             min_x[k] = std::min(min_x[k], x), max_x[k] = std::max(max_x[k], x);
@@ -213,10 +238,12 @@ FrameLabel Simulation::label(const Eigen::Isometry3d& camera_to_world, double ro
         }
     }
     for (std::size_t k = 0; k < seen.size(); ++k) {
-        if (seen[k].visible_pixels < 50) continue;
+        if (seen[k].visible_pixels < 50)
+            continue;
         const Obstacle& o = world.obstacles[k];
         const Eigen::Vector2d along(o.facing.y(), -o.facing.x());
-        const geometry::Polyline2d board({o.centre - 0.5 * o.width * along, o.centre + 0.5 * o.width * along});
+        const geometry::Polyline2d board(
+            {o.centre - 0.5 * o.width * along, o.centre + 0.5 * o.width * along});
         ObstacleInView v = seen[k];
         v.obstacle = static_cast<int>(k);
         v.distance_m = board.project(g).distance;
@@ -229,7 +256,8 @@ FrameLabel Simulation::label(const Eigen::Isometry3d& camera_to_world, double ro
 RenderedFrame Simulation::frame(Pass pass, std::size_t i) {
     const WalkSample& w = samples(pass).at(i);
     CameraEffects& effects = pass == Pass::record ? record_effects_ : navigate_effects_;
-    (pass == Pass::record ? record_renderer_ : navigate_renderer_)->render(w.camera_to_world, target_, effects.gain(w.t));
+    (pass == Pass::record ? record_renderer_ : navigate_renderer_)
+        ->render(w.camera_to_world, target_, effects.gain(w.t));
     RenderedFrame f;
     f.t = w.t;
     f.camera_to_world = w.camera_to_world;

@@ -34,19 +34,19 @@ struct SimCamera {
 };
 
 struct ObstacleInView {
-    int obstacle = 0;          // index into the scene's obstacles
-    double distance_m = 0;     // horizontal, from the camera centre to the nearest point of the board
+    int obstacle = 0;       // index into the scene's obstacles
+    double distance_m = 0;  // horizontal, from the camera centre to the nearest point of the board
     int visible_pixels = 0;
-    cv::Rect box;              // bounding box of its visible pixels
+    cv::Rect box;  // bounding box of its visible pixels
 };
 
 // Labels of one frame. Angles are positive when the route lies to the walker's right.
 struct FrameLabel {
-    double lateral_m = 0;          // ground-plane distance from the recorded path
-    double signed_lateral_m = 0;   // > 0 when the walker is right of the recorded path
-    bool off_route = false;        // lateral_m > 0.60
-    double angle_to_route_deg = 0; // to the recorded path 1.5 m ahead, relative to the heading
-    double route_s = 0;            // progress along the recorded path, metres
+    double lateral_m = 0;           // ground-plane distance from the recorded path
+    double signed_lateral_m = 0;    // > 0 when the walker is right of the recorded path
+    bool off_route = false;         // lateral_m > 0.60
+    double angle_to_route_deg = 0;  // to the recorded path 1.5 m ahead, relative to the heading
+    double route_s = 0;             // progress along the recorded path, metres
     std::vector<ObstacleInView> obstacles;
 };
 
@@ -58,7 +58,7 @@ struct RenderedFrame {
 };
 
 class Simulation {
-public:
+  public:
     Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& photos, EffectSettings effects = {});
 
     const SceneSpec& spec() const { return spec_; }
@@ -79,9 +79,10 @@ public:
     // Ideal image (no effects) from any pose, e.g. for a closed-loop walker.
     cv::Mat render(Pass pass, const Eigen::Isometry3d& camera_to_world) const;
     // Labels for any pose: route_s_hint bounds the search along the recorded path (loops).
-    FrameLabel label(const Eigen::Isometry3d& camera_to_world, double route_s_hint, const RenderTarget* rendered) const;
+    FrameLabel label(const Eigen::Isometry3d& camera_to_world, double route_s_hint,
+                     const RenderTarget* rendered) const;
 
-private:
+  private:
     SceneSpec spec_;
     SimCamera camera_;
     WalkPlan record_plan_, navigate_plan_;

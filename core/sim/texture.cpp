@@ -11,14 +11,16 @@ MipTexture::MipTexture(const cv::Mat& level0) : channels_(level0.channels()) {
         const cv::Mat& prev = levels_.back();
         cv::Mat next;
         // INTER_AREA averages 2x2 blocks: the box filter a mip level is defined by.
-        cv::resize(prev, next, cv::Size(std::max(1, prev.cols / 2), std::max(1, prev.rows / 2)), 0, 0, cv::INTER_AREA);
+        cv::resize(prev, next, cv::Size(std::max(1, prev.cols / 2), std::max(1, prev.rows / 2)), 0, 0,
+                   cv::INTER_AREA);
         levels_.push_back(next);
     }
 }
 
 std::size_t MipTexture::bytes() const {
     std::size_t total = 0;
-    for (const auto& l : levels_) total += l.total() * l.elemSize();
+    for (const auto& l : levels_)
+        total += l.total() * l.elemSize();
     return total;
 }
 

@@ -10,7 +10,7 @@
 namespace blindnav::sim {
 
 class MipTexture {
-public:
+  public:
     MipTexture() = default;
     explicit MipTexture(const cv::Mat& level0);  // CV_8UC1 or CV_8UC3
 
@@ -21,7 +21,7 @@ public:
     const cv::Mat& level(int i) const { return levels_[static_cast<std::size_t>(i)]; }
     std::size_t bytes() const;
 
-private:
+  private:
     std::vector<cv::Mat> levels_;
     int channels_ = 1;
 };

@@ -41,7 +41,8 @@ Eigen::Isometry3d pose_at(const WalkPlan& plan, double t) {
     // Heading: towards where the body will be 0.6 s later (smooth turns), plus sway.
     const BodyState ahead = body_at(plan, t + 0.6);
     Eigen::Vector2d heading = ahead.ground - b.ground;
-    if (heading.norm() < 1e-6) heading = plan.centre.direction_at(b.s);
+    if (heading.norm() < 1e-6)
+        heading = plan.centre.direction_at(b.s);
     heading.normalize();
     const double w = 2 * std::numbers::pi * st.step_rate;
     const double yaw = st.yaw_sway_deg * kDeg * std::sin(0.5 * w * t + st.phase);
@@ -85,7 +86,8 @@ double lateral_offset(const WalkPlan& plan, double s) {
         const double length = e.duration * plan.style.speed;
         const double ramp = std::min(0.35 * length, 0.8 * plan.style.speed);  // ~0.8 s out, 0.8 s back
         const double u = s - e.start_s;
-        if (u <= 0 || u >= length) continue;
+        if (u <= 0 || u >= length)
+            continue;
         lat += e.offset * smoothstep(u / ramp) * smoothstep((length - u) / ramp);
     }
     return lat;
@@ -97,7 +99,8 @@ std::vector<WalkSample> walk(const WalkPlan& plan) {
     const double dt = 1.0 / plan.fps;
     for (int i = 0;; ++i) {
         const double t = i * dt;
-        if (t > duration + 1e-9) break;
+        if (t > duration + 1e-9)
+            break;
         WalkSample w;
         w.t = t;
         const BodyState b = body_at(plan, t);

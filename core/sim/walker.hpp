@@ -15,29 +15,29 @@
 namespace blindnav::sim {
 
 struct HeadStyle {
-    double speed = 1.15;          // m/s
-    double step_rate = 1.9;       // steps per second
-    double bob = 0.02;            // m, vertical, at the step rate
-    double sway = 0.015;          // m, sideways, at half the step rate
-    double yaw_sway_deg = 2.0;    // at half the step rate
-    double pitch_deg = -8.0;      // gaze below the horizon
+    double speed = 1.15;        // m/s
+    double step_rate = 1.9;     // steps per second
+    double bob = 0.02;          // m, vertical, at the step rate
+    double sway = 0.015;        // m, sideways, at half the step rate
+    double yaw_sway_deg = 2.0;  // at half the step rate
+    double pitch_deg = -8.0;    // gaze below the horizon
     double pitch_sway_deg = 1.0;
     double roll_sway_deg = 1.0;
-    double phase = 0;             // radians
+    double phase = 0;  // radians
 
     static HeadStyle random(std::uint64_t seed);
 };
 
 struct WalkSample {
-    double t = 0;                  // seconds from the start
-    double s = 0;                  // arc length travelled along the centre path
-    double lateral = 0;            // commanded offset from the centre path (> 0 right)
+    double t = 0;        // seconds from the start
+    double s = 0;        // arc length travelled along the centre path
+    double lateral = 0;  // commanded offset from the centre path (> 0 right)
     Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
     Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // camera frame, rad/s
 };
 
 struct WalkPlan {
-    geometry::Polyline2d centre;       // the rounded centre path
+    geometry::Polyline2d centre;  // the rounded centre path
     HeadStyle style;
     double eye_height = 1.6;
     double fps = 30;

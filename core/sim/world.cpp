@@ -4,16 +4,21 @@ namespace blindnav::sim {
 
 Eigen::Vector3d Surface::corner(int i) const {
     switch (i & 3) {
-        case 0: return origin;
-        case 1: return origin + width * u_axis;
-        case 2: return origin + width * u_axis + height * v_axis;
-        default: return origin + height * v_axis;
+        case 0:
+            return origin;
+        case 1:
+            return origin + width * u_axis;
+        case 2:
+            return origin + width * u_axis + height * v_axis;
+        default:
+            return origin + height * v_axis;
     }
 }
 
 std::size_t World::texture_bytes() const {
     std::size_t total = 0;
-    for (const auto& t : textures) total += t.bytes();
+    for (const auto& t : textures)
+        total += t.bytes();
     return total;
 }
 

@@ -11,16 +11,19 @@
 namespace blindnav::sim {
 namespace {
 
-Eigen::Vector3d up() { return Eigen::Vector3d::UnitY(); }
+Eigen::Vector3d up() {
+    return Eigen::Vector3d::UnitY();
+}
 
 class StructureBuilder {
-public:
+  public:
     StructureBuilder(World& world, const PhotoLibrary& photos, bool texture_poor, std::uint64_t seed)
         : world_(world), photos_(photos), texture_poor_(texture_poor), rng_(seed) {}
 
     void add(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const Eigen::Vector3d& v, double width,
              double height, Material material, double tpm, Eigen::Vector3f tint, bool posters = true) {
-        if (width < 1e-3 || height < 1e-3) return;
+        if (width < 1e-3 || height < 1e-3)
+            return;
         Surface s;
         s.origin = origin;
         s.u_axis = u.normalized();
@@ -38,8 +41,8 @@ public:
     }
 
     // A vertical wall from ground point a to b.
-    void wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double height, Material m, Eigen::Vector3f tint,
-              double base = 0.0) {
+    void wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double height, Material m,
+              Eigen::Vector3f tint, double base = 0.0) {
         const Eigen::Vector3d pa(a.x(), base, a.y()), pb(b.x(), base, b.y());
         add(pa, pb - pa, up(), (pb - pa).norm(), height, m, 200, tint);
     }
@@ -50,7 +53,8 @@ public:
         const Eigen::Vector2d ex(std::cos(yaw) * sx / 2, std::sin(yaw) * sx / 2);
         const Eigen::Vector2d ez(-std::sin(yaw) * sz / 2, std::cos(yaw) * sz / 2);
         const Eigen::Vector2d c[4] = {centre - ex - ez, centre + ex - ez, centre + ex + ez, centre - ex + ez};
-        for (int i = 0; i < 4; ++i) wall(c[i], c[(i + 1) % 4], height, m, tint);
+        for (int i = 0; i < 4; ++i)
+            wall(c[i], c[(i + 1) % 4], height, m, tint);
         const Eigen::Vector3d o(c[0].x(), height, c[0].y());
         const Eigen::Vector3d u(c[1].x() - c[0].x(), 0, c[1].y() - c[0].y());
         const Eigen::Vector3d v(c[3].x() - c[0].x(), 0, c[3].y() - c[0].y());
@@ -59,8 +63,8 @@ public:
 
     void horizontal(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double y, Material m, double tpm,
                     Eigen::Vector3f tint) {
-        add({lo.x(), y, lo.y()}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), hi.x() - lo.x(), hi.y() - lo.y(), m,
-            tpm, tint, false);
+        add({lo.x(), y, lo.y()}, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), hi.x() - lo.x(),
+            hi.y() - lo.y(), m, tpm, tint, false);
     }
 
     Eigen::Vector3f random_tint(double saturation) {
@@ -71,13 +75,13 @@ public:
                 base * static_cast<float>(1 + s * rng_.uniform(-1.0, 1.0))};
     }
     Material random_wall_material() {
-        static const Material choices[] = {Material::plaster, Material::brick, Material::wood, Material::photo_wall,
-                                           Material::plaster, Material::tiles};
+        static const Material choices[] = {Material::plaster,    Material::brick,   Material::wood,
+                                           Material::photo_wall, Material::plaster, Material::tiles};
         return choices[rng_.uniform(0, 6)];
     }
     cv::RNG& rng() { return rng_; }
 
-private:
+  private:
     World& world_;
     const PhotoLibrary& photos_;
     bool texture_poor_;
@@ -160,7 +164,8 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
     for (double x = glo.x(); x < ghi.x(); x += 5) {
         for (double z = glo.y(); z < ghi.y(); z += 5) {
             b.horizontal({x, z}, {std::min(x + 5, ghi.x()), std::min(z + 5, ghi.y())}, 0.0,
-                         rng.uniform(0, 2) == 0 ? Material::paving : Material::concrete, 100, b.random_tint(0.01));
+                         rng.uniform(0, 2) == 0 ? Material::paving : Material::concrete, 100,
+                         b.random_tint(0.01));
         }
     }
     // Scattered walls, boxes and posts 2-6 m from the path.
@@ -178,14 +183,18 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
         if (kind == 0) {  // a wall segment, roughly along the path
             const double len = rng.uniform(2.0, 5.0), h = rng.uniform(1.5, 3.0);
             const Eigen::Vector2d a = c - 0.5 * len * dir, e = c + 0.5 * len * dir;
-            if (path.project(a).distance < 2.0 || path.project(e).distance < 2.0) continue;
+            if (path.project(a).distance < 2.0 || path.project(e).distance < 2.0)
+                continue;
             b.wall(a, e, h, b.random_wall_material(), b.random_tint(0.1));
         } else if (kind == 1) {
             const double sx = rng.uniform(0.5, 1.5);
-            if (path.project(c).distance < 2.0 + sx) continue;
-            b.box(c, yaw, sx, rng.uniform(0.5, 1.5), rng.uniform(0.5, 1.4), b.random_wall_material(), b.random_tint(0.1));
+            if (path.project(c).distance < 2.0 + sx)
+                continue;
+            b.box(c, yaw, sx, rng.uniform(0.5, 1.5), rng.uniform(0.5, 1.4), b.random_wall_material(),
+                  b.random_tint(0.1));
         } else {
-            if (path.project(c).distance < 2.0) continue;
+            if (path.project(c).distance < 2.0)
+                continue;
             b.box(c, yaw, 0.15, 0.15, rng.uniform(2.0, 3.0), Material::concrete, b.random_tint(0.05) * 0.7f);
         }
         ++placed;
@@ -196,14 +205,16 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
     const int fronts = 10;
     for (int i = 0; i < fronts; ++i) {
         const double a0 = 2 * CV_PI * i / fronts, a1 = 2 * CV_PI * (i + 1) / fronts;
-        b.wall(mid + radius * Eigen::Vector2d(std::cos(a0), std::sin(a0)), mid + radius * Eigen::Vector2d(std::cos(a1), std::sin(a1)),
-               rng.uniform(3.5, 6.0), rng.uniform(0, 3) == 0 ? Material::photo_wall : Material::brick, b.random_tint(0.1));
+        b.wall(mid + radius * Eigen::Vector2d(std::cos(a0), std::sin(a0)),
+               mid + radius * Eigen::Vector2d(std::cos(a1), std::sin(a1)), rng.uniform(3.5, 6.0),
+               rng.uniform(0, 3) == 0 ? Material::photo_wall : Material::brick, b.random_tint(0.1));
     }
 }
 
 // The board's face: grey-noise poster board with the photo fitted to its width.
 cv::Mat board_texture(const Obstacle& o, const PhotoLibrary& photos, double tpm, cv::RNG& rng) {
-    const cv::Size size(std::max(8, static_cast<int>(o.width * tpm)), std::max(8, static_cast<int>(o.height * tpm)));
+    const cv::Size size(std::max(8, static_cast<int>(o.width * tpm)),
+                        std::max(8, static_cast<int>(o.height * tpm)));
     cv::Mat grey = make_material(Material::plaster, size, tpm, PhotoLibrary{}, rng);
     cv::Mat img;
     cv::cvtColor(grey, img, cv::COLOR_GRAY2BGR);
@@ -213,7 +224,8 @@ cv::Mat board_texture(const Obstacle& o, const PhotoLibrary& photos, double tpm,
     }
     const cv::Mat& photo = photos.colour[static_cast<std::size_t>(it - photos.names.begin())];
     const int w = size.width;
-    const int h = std::min(size.height, static_cast<int>(std::lround(static_cast<double>(photo.rows) * w / photo.cols)));
+    const int h = std::min(size.height,
+                           static_cast<int>(std::lround(static_cast<double>(photo.rows) * w / photo.cols)));
     cv::Mat fitted;
     cv::resize(photo, fitted, cv::Size(w, h), 0, 0, cv::INTER_AREA);
     fitted.copyTo(img(cv::Rect(0, (size.height - h) / 3, w, h)));
@@ -224,8 +236,10 @@ cv::Mat board_texture(const Obstacle& o, const PhotoLibrary& photos, double tpm,
 
 std::string photo_class(const std::string& file_name) {
     std::string stem = file_name.substr(0, file_name.find_last_of('.'));
-    if (stem == "horses") return "horse";
-    if (stem == "eagle") return "bird";
+    if (stem == "horses")
+        return "horse";
+    if (stem == "eagle")
+        return "bird";
     return stem;
 }
 
@@ -238,7 +252,8 @@ World build_structure(const SceneSpec& spec, const PhotoLibrary& photos) {
         build_corridor(spec, b);
     }
     for (const ExtraSurface& e : spec.extra_surfaces) {
-        b.add(e.origin, e.u_axis, e.v_axis, e.width, e.height, e.material, e.texels_per_metre, b.random_tint(0.05));
+        b.add(e.origin, e.u_axis, e.v_axis, e.width, e.height, e.material, e.texels_per_metre,
+              b.random_tint(0.05));
     }
     return world;
 }

@@ -5,7 +5,8 @@
 namespace blindnav::slam {
 
 int Frame::matched() const {
-    return static_cast<int>(std::count_if(points.begin(), points.end(), [](data::PointId p) { return p != data::kNone; }));
+    return static_cast<int>(
+        std::count_if(points.begin(), points.end(), [](data::PointId p) { return p != data::kNone; }));
 }
 
 void index_features(Frame& frame, int width, int height) {

@@ -29,9 +29,11 @@ Eigen::Matrix3d fundamental(const data::Keyframe& k1, const data::Keyframe& k2, 
 double median_depth(const data::Map& map, const data::Keyframe& kf) {
     std::vector<double> d;
     for (data::PointId id : kf.points()) {
-        if (const data::MapPoint* p = map.point(id)) d.push_back((kf.world_to_camera() * p->position()).z());
+        if (const data::MapPoint* p = map.point(id))
+            d.push_back((kf.world_to_camera() * p->position()).z());
     }
-    if (d.empty()) return 1.0;
+    if (d.empty())
+        return 1.0;
     std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
     return d[d.size() / 2];
 }
@@ -45,15 +47,20 @@ LocalMapper::LocalMapper(const SlamContext& context, data::Map& map) : ctx_(cont
 void LocalMapper::process(data::KeyframeId id) {
     auto lock = map_.lock();
     data::Keyframe* kf = map_.keyframe(id);
-    if (kf == nullptr) return;
+    if (kf == nullptr)
+        return;
     for (data::PointId p : kf->points()) {
-        if (p != data::kNone) map_.update_point_appearance(p, ctx_.level_scales);
+        if (p != data::kNone)
+            map_.update_point_appearance(p, ctx_.level_scales);
     }
     map_.update_covisibility(id);
     ++stats_.keyframes_processed;
-    if (map_.keyframe_count() < 3) return;  // the initial pair was adjusted already
+    if (map_.keyframe_count() < 3)
+        return;  // the initial pair was adjusted already
     using clock = std::chrono::steady_clock;
-    auto ms = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    auto ms = [](clock::time_point a, clock::time_point b) {
+        return std::chrono::duration<double, std::milli>(b - a).count();
+    };
     const auto t0 = clock::now();
     cull_recent_points(id);
     triangulate(id);
@@ -65,7 +72,8 @@ void LocalMapper::process(data::KeyframeId id) {
     // then places keyframes against points that move under it) made the threaded L route's ATE 2-4x
     // worse (24-46 mm against 8-12 mm), even with the new keyframes re-aligned after the write-back.
     PreparedBundle bundle = prepare_local_bundle(id);
-    if (solve_bundle(ctx_, bundle, 5)) apply_bundle(ctx_, map_, bundle);
+    if (solve_bundle(ctx_, bundle, 5))
+        apply_bundle(ctx_, map_, bundle);
     const auto t3 = clock::now();
     cull_keyframes(id);
     const auto t4 = clock::now();
@@ -80,7 +88,8 @@ void LocalMapper::cull_recent_points(data::KeyframeId current) {
     std::deque<data::PointId> keep;
     for (data::PointId id : recent_points_) {
         data::MapPoint* p = map_.point(id);
-        if (p == nullptr) continue;
+        if (p == nullptr)
+            continue;
         const data::KeyframeId age = current - p->first_keyframe();
         if (p->found_ratio() < 0.25 || (age >= 2 && p->observation_count() < min_obs)) {
             map_.erase_point(id);
@@ -98,28 +107,37 @@ void LocalMapper::triangulate(data::KeyframeId current) {
     const Eigen::Matrix3d k = ctx_.camera.K();
     for (data::KeyframeId nid : neighbours) {
         data::Keyframe* nb = map_.keyframe(nid);
-        if (nb == nullptr) continue;
+        if (nb == nullptr)
+            continue;
         const double baseline = (kf->centre() - nb->centre()).norm();
-        if (baseline / median_depth(map_, *nb) < 0.01) continue;  // too close to triangulate
-        const auto pairs = match::match_for_triangulation(*kf, *nb, fundamental(*kf, *nb, k), ctx_.level_sigma2);
+        if (baseline / median_depth(map_, *nb) < 0.01)
+            continue;  // too close to triangulate
+        const auto pairs =
+            match::match_for_triangulation(*kf, *nb, fundamental(*kf, *nb, k), ctx_.level_sigma2);
         for (const auto& [i, j] : pairs) {
             const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
-            if (kf->point(ui) != data::kNone || nb->point(uj) != data::kNone) continue;
+            if (kf->point(ui) != data::kNone || nb->point(uj) != data::kNone)
+                continue;
             const int l1 = kf->features().keypoints[ui].octave, l2 = nb->features().keypoints[uj].octave;
             solve::TriangulationCheck check;
             check.min_parallax_cos = 0.9998;
             check.sigma2_1 = ctx_.level_sigma2[static_cast<std::size_t>(l1)];
             check.sigma2_2 = ctx_.level_sigma2[static_cast<std::size_t>(l2)];
-            const auto x = solve::triangulate_checked(ctx_.camera, kf->world_to_camera(), nb->world_to_camera(),
-                                                      kf->features().undistorted[ui], nb->features().undistorted[uj], check);
-            if (!x) continue;
+            const auto x = solve::triangulate_checked(ctx_.camera, kf->world_to_camera(),
+                                                      nb->world_to_camera(), kf->features().undistorted[ui],
+                                                      nb->features().undistorted[uj], check);
+            if (!x)
+                continue;
             // Scale consistency: the distance ratio must agree with the pyramid levels.
             const double d1 = (*x - kf->centre()).norm(), d2 = (*x - nb->centre()).norm();
-            if (d1 <= 0 || d2 <= 0) continue;
+            if (d1 <= 0 || d2 <= 0)
+                continue;
             const double ratio_dist = d2 / d1;
-            const double ratio_octave = ctx_.level_scales[static_cast<std::size_t>(l1)] / ctx_.level_scales[static_cast<std::size_t>(l2)];
+            const double ratio_octave = ctx_.level_scales[static_cast<std::size_t>(l1)] /
+                                        ctx_.level_scales[static_cast<std::size_t>(l2)];
             const double factor = 1.5 * ctx_.scale_factor;
-            if (ratio_dist * factor < ratio_octave || ratio_dist > ratio_octave * factor) continue;
+            if (ratio_dist * factor < ratio_octave || ratio_dist > ratio_octave * factor)
+                continue;
             data::MapPoint& p = map_.add_point(*x, current);
             map_.associate(current, ui, p.id());
             map_.associate(nid, uj, p.id());
@@ -138,39 +156,49 @@ void LocalMapper::fuse_duplicates(data::KeyframeId current) {
     const Eigen::Matrix3d k = ctx_.camera.K();
     for (data::KeyframeId nid : neighbours) {
         data::Keyframe* nb = map_.keyframe(nid);
-        if (nb == nullptr) continue;
+        if (nb == nullptr)
+            continue;
         for (std::size_t i = 0; i < kf->points().size(); ++i) {
             const data::PointId pid = kf->point(i);
             data::MapPoint* p = map_.point(pid);
-            if (p == nullptr || p->observations().count(nid)) continue;
+            if (p == nullptr || p->observations().count(nid))
+                continue;
             const Eigen::Vector3d pc = nb->world_to_camera() * p->position();
-            if (pc.z() <= 0) continue;
+            if (pc.z() <= 0)
+                continue;
             const Eigen::Vector3d h = k * pc;
             const Eigen::Vector2d px = h.hnormalized();
-            if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height) continue;
+            if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height)
+                continue;
             const double dist = (p->position() - nb->centre()).norm();
-            if (dist < 0.8 * p->min_distance() || dist > 1.2 * p->max_distance()) continue;
+            if (dist < 0.8 * p->min_distance() || dist > 1.2 * p->max_distance())
+                continue;
             const int level = p->predict_level(dist, ctx_.scale_factor, ctx_.levels());
             const double radius = 3.0 * ctx_.level_scales[static_cast<std::size_t>(level)];
             int best = 256, best_j = -1;
             for (int j : nb->grid().in_area(px.x(), px.y(), radius, std::max(0, level - 1), level + 1)) {
                 const auto uj = static_cast<std::size_t>(j);
                 const double e2 = (nb->features().undistorted[uj] - px).squaredNorm();
-                if (e2 * (1.0 / ctx_.level_sigma2[static_cast<std::size_t>(nb->features().keypoints[uj].octave)]) > 5.991) continue;
+                if (e2 * (1.0 /
+                          ctx_.level_sigma2[static_cast<std::size_t>(nb->features().keypoints[uj].octave)]) >
+                    5.991)
+                    continue;
                 const int d = feature::hamming(p->descriptor(), nb->features().descriptors[uj]);
                 if (d < best) {
                     best = d;
                     best_j = j;
                 }
             }
-            if (best_j < 0 || best > match::kThresholdLow) continue;
+            if (best_j < 0 || best > match::kThresholdLow)
+                continue;
             const auto uj = static_cast<std::size_t>(best_j);
             const data::PointId other = nb->point(uj);
             if (other == data::kNone) {
                 map_.associate(nid, uj, pid);
             } else if (other != pid) {
                 data::MapPoint* o = map_.point(other);
-                if (o == nullptr) continue;
+                if (o == nullptr)
+                    continue;
                 if (o->observation_count() > p->observation_count()) {
                     map_.replace_point(pid, other);
                     map_.update_point_appearance(other, ctx_.level_scales);
@@ -178,7 +206,8 @@ void LocalMapper::fuse_duplicates(data::KeyframeId current) {
                     map_.replace_point(other, pid);
                 }
             }
-            if (map_.point(pid) != nullptr) map_.update_point_appearance(pid, ctx_.level_scales);
+            if (map_.point(pid) != nullptr)
+                map_.update_point_appearance(pid, ctx_.level_scales);
         }
     }
 }
@@ -188,34 +217,44 @@ PreparedBundle LocalMapper::prepare_local_bundle(data::KeyframeId current) {
     // The current keyframe and its strongest neighbours move; keyframes that also see their points
     // hold the solution in place.
     std::set<data::KeyframeId> active{current};
-    for (data::KeyframeId nid : kf->best_covisible(kLocalWindow)) active.insert(nid);
+    for (data::KeyframeId nid : kf->best_covisible(kLocalWindow))
+        active.insert(nid);
     const auto order = map_.keyframes_in_order();
     return prepare_bundle(ctx_, map_, active, order.front());
 }
 
 void LocalMapper::cull_keyframes(data::KeyframeId current) {
     data::Keyframe* kf = map_.keyframe(current);
-    if (kf == nullptr) return;
+    if (kf == nullptr)
+        return;
     const auto order = map_.keyframes_in_order();
     for (data::KeyframeId nid : kf->best_covisible(30)) {
-        if (nid == order[0] || (order.size() > 1 && nid == order[1]) || nid == current) continue;
+        if (nid == order[0] || (order.size() > 1 && nid == order[1]) || nid == current)
+            continue;
         data::Keyframe* nb = map_.keyframe(nid);
-        if (nb == nullptr) continue;
+        if (nb == nullptr)
+            continue;
         int points = 0, redundant = 0;
         for (std::size_t i = 0; i < nb->points().size(); ++i) {
             const data::MapPoint* p = map_.point(nb->point(i));
-            if (p == nullptr) continue;
+            if (p == nullptr)
+                continue;
             ++points;
-            if (p->observation_count() <= 3) continue;
+            if (p->observation_count() <= 3)
+                continue;
             const int level = nb->features().keypoints[i].octave;
             int others = 0;
             for (const auto& [oid, f] : p->observations()) {
-                if (oid == nid) continue;
+                if (oid == nid)
+                    continue;
                 const data::Keyframe* o = map_.keyframe(oid);
-                if (o != nullptr && o->features().keypoints[static_cast<std::size_t>(f)].octave <= level + 1) ++others;
-                if (others >= 3) break;
+                if (o != nullptr && o->features().keypoints[static_cast<std::size_t>(f)].octave <= level + 1)
+                    ++others;
+                if (others >= 3)
+                    break;
             }
-            if (others >= 3) ++redundant;
+            if (others >= 3)
+                ++redundant;
         }
         if (points > 0 && redundant > 0.9 * points) {
             map_.erase_keyframe(nid);

@@ -20,14 +20,14 @@ struct LocalMapperStats {
 };
 
 class LocalMapper {
-public:
+  public:
     LocalMapper(const SlamContext& context, data::Map& map);
 
     // Processes one keyframe completely (takes the map lock while it works).
     void process(data::KeyframeId keyframe);
     const LocalMapperStats& stats() const { return stats_; }
 
-private:
+  private:
     void cull_recent_points(data::KeyframeId current);
     void triangulate(data::KeyframeId current);
     void fuse_duplicates(data::KeyframeId current);

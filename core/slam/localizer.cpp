@@ -11,24 +11,25 @@ namespace blindnav::slam {
 
 const char* to_string(LocalizationState s) {
     switch (s) {
-        case LocalizationState::localized: return "localized";
-        case LocalizationState::low_confidence: return "low_confidence";
-        case LocalizationState::lost: return "lost";
+        case LocalizationState::localized:
+            return "localized";
+        case LocalizationState::low_confidence:
+            return "low_confidence";
+        case LocalizationState::lost:
+            return "lost";
     }
     return "?";
 }
 
-Localizer::Localizer(const camera::CameraSettings& settings, const data::Map& map, place::Vocabulary vocabulary,
-                     LocalizerOptions options)
-    : map_(map), options_(options), extractor_(settings.orb, settings.camera), vocabulary_(std::move(vocabulary)) {
-    const camera::PinholeCamera& cam = settings.camera;
-    ctx_.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
-    ctx_.width = cam.width();
-    ctx_.height = cam.height();
-    ctx_.scale_factor = extractor_.scale_factor();
-    ctx_.level_scales = extractor_.scales();
-    ctx_.level_sigma2 = extractor_.sigma2();
-    if (vocabulary_.empty()) vocabulary_ = place::train_vocabulary(map_);
+Localizer::Localizer(const camera::CameraSettings& settings, const data::Map& map,
+                     place::Vocabulary vocabulary, LocalizerOptions options)
+    : map_(map),
+      options_(options),
+      extractor_(settings.orb, settings.camera),
+      vocabulary_(std::move(vocabulary)) {
+    ctx_ = make_slam_context(settings, extractor_);
+    if (vocabulary_.empty())
+        vocabulary_ = place::train_vocabulary(map_);
     database_ = place::index_keyframes(map_, vocabulary_);
 }
 
@@ -63,7 +64,10 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
 
     if (static_cast<int>(frame.features.size()) < options_.min_features) {
         const double mean = cv::mean(grey)[0];
-        return finish(lose(mean < options_.min_mean_intensity ? "too dark to see" : "no texture in view (" + std::to_string(frame.features.size()) + " features)"));
+        return finish(
+            lose(mean < options_.min_mean_intensity
+                     ? "too dark to see"
+                     : "no texture in view (" + std::to_string(frame.features.size()) + " features)"));
     }
 
     LocalizationResult r;
@@ -105,12 +109,15 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
             return finish(c);
         }
         ++failed_searches_;
-        return finish(lose(had_pose ? "lost the map: no mapped place in view" : "place not recognized in the map"));
+        return finish(
+            lose(had_pose ? "lost the map: no mapped place in view" : "place not recognized in the map"));
     }
     dead_reckoning_ = 0;
     failed_searches_ = 0;
-    if (had_pose && !r.relocalized) velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
-    if (r.relocalized) velocity_.reset();
+    if (had_pose && !r.relocalized)
+        velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
+    if (r.relocalized)
+        velocity_.reset();
     r.world_to_camera = frame.world_to_camera;
     reference_ = r.reference;
     if (r.inliers < options_.min_inliers_localized) {
@@ -132,14 +139,18 @@ bool Localizer::track(Frame& frame, LocalizationResult& r) {
     frame.world_to_camera = (velocity_ ? *velocity_ : Eigen::Isometry3d::Identity()) * last_->world_to_camera;
     bool ok = false;
     for (double radius : {15.0, 30.0}) {
-        if (match_from_frame(ctx_, map_, *last_, frame, radius) >= 20) break;
+        if (match_from_frame(ctx_, map_, *last_, frame, radius) >= 20)
+            break;
     }
-    if (frame.matched() >= 20) ok = optimize_and_prune(ctx_, map_, frame) >= 10;
+    if (frame.matched() >= 20)
+        ok = optimize_and_prune(ctx_, map_, frame) >= 10;
     if (!ok) {
         const data::Keyframe* ref = map_.keyframe(reference_);
-        if (ref == nullptr || match_keyframe_brute_force(*ref, frame, 0.7) < 15) return false;
+        if (ref == nullptr || match_keyframe_brute_force(*ref, frame, 0.7) < 15)
+            return false;
         frame.world_to_camera = last_->world_to_camera;
-        if (optimize_and_prune(ctx_, map_, frame) < 10) return false;
+        if (optimize_and_prune(ctx_, map_, frame) < 10)
+            return false;
     }
     const LocalMapResult local = track_local_map(ctx_, map_, frame, {reference_});
     r.inliers = local.inliers;
@@ -151,12 +162,15 @@ bool Localizer::track(Frame& frame, LocalizationResult& r) {
 bool Localizer::relocalize(Frame& frame, LocalizationResult& r) {
     const place::BowVector bow = vocabulary_.transform(frame.features.descriptors);
     std::vector<data::KeyframeId> candidates;
-    for (const auto& c : database_.query(bow, options_.place_candidates)) candidates.push_back(c.keyframe);
+    for (const auto& c : database_.query(bow, options_.place_candidates))
+        candidates.push_back(c.keyframe);
     frame.reset_matches();
     const auto found = relocalize_against(ctx_, map_, frame, candidates, options_.relocalization_min_inliers);
-    if (!found) return false;
+    if (!found)
+        return false;
     const LocalMapResult local = track_local_map(ctx_, map_, frame, {*found});
-    if (local.inliers < options_.min_inliers_localized) return false;  // a weak guess is no fix
+    if (local.inliers < options_.min_inliers_localized)
+        return false;  // a weak guess is no fix
     r.inliers = local.inliers;
     r.reference = local.reference != data::kNone ? local.reference : *found;
     r.relocalized = true;

@@ -26,7 +26,7 @@ const char* to_string(LocalizationState state);
 
 struct LocalizationResult {
     LocalizationState state = LocalizationState::lost;
-    std::string reason;  // empty when localized
+    std::string reason;                                                 // empty when localized
     Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();  // valid unless lost
     int inliers = 0;
     data::KeyframeId reference = data::kNone;  // the map keyframe the pose rests on
@@ -38,12 +38,12 @@ struct LocalizationResult {
 
 struct LocalizerOptions {
     int min_inliers_localized = 50;
-    int min_inliers_tracking = 20;      // below: the pose is not trusted at all
+    int min_inliers_tracking = 20;  // below: the pose is not trusted at all
     int relocalization_min_inliers = 40;
     std::size_t place_candidates = 8;
-    int min_features = 150;             // fewer: "no texture"
-    double min_mean_intensity = 12;     // darker: "too dark"
-    int max_dead_reckoning_frames = 10; // a third of a second at 30 fps, then lost
+    int min_features = 150;              // fewer: "no texture"
+    double min_mean_intensity = 12;      // darker: "too dark"
+    int max_dead_reckoning_frames = 10;  // a third of a second at 30 fps, then lost
     // After this many failed place recognitions in a row, try only every `search_stride`-th frame
     // (a place query costs several tracking frames; a walker who is lost is told so meanwhile).
     int failures_before_slowing = 15;
@@ -51,7 +51,7 @@ struct LocalizerOptions {
 };
 
 class Localizer {
-public:
+  public:
     // The map must outlive the localizer and is only read. Without a stored vocabulary one is trained
     // from the map (costs a fraction of a second per hundred keyframes).
     Localizer(const camera::CameraSettings& settings, const data::Map& map, place::Vocabulary vocabulary,
@@ -60,7 +60,7 @@ public:
     LocalizationResult process(const cv::Mat& grey, Timestamp stamp);
     const place::Vocabulary& vocabulary() const { return vocabulary_; }
 
-private:
+  private:
     bool track(Frame& frame, LocalizationResult& r);
     bool relocalize(Frame& frame, LocalizationResult& r);
     LocalizationResult lose(std::string reason);

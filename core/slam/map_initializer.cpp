@@ -8,17 +8,19 @@
 namespace blindnav::slam {
 
 std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& map, const Frame& first,
-                                             const Frame& second, const solve::TwoViewResult& tv, std::string* reason) {
-    data::Keyframe& k1 = map.add_keyframe(first.index, first.stamp, first.features, Eigen::Isometry3d::Identity(),
-                                          ctx.width, ctx.height);
-    data::Keyframe& k2 = map.add_keyframe(second.index, second.stamp, second.features, tv.camera2_from_camera1,
-                                          ctx.width, ctx.height);
+                                             const Frame& second, const solve::TwoViewResult& tv,
+                                             std::string* reason) {
+    data::Keyframe& k1 = map.add_keyframe(first.index, first.stamp, first.features,
+                                          Eigen::Isometry3d::Identity(), ctx.width, ctx.height);
+    data::Keyframe& k2 = map.add_keyframe(second.index, second.stamp, second.features,
+                                          tv.camera2_from_camera1, ctx.width, ctx.height);
     for (std::size_t i = 0; i < tv.points.size(); ++i) {
         data::MapPoint& p = map.add_point(tv.points[i], k1.id());
         map.associate(k1.id(), static_cast<std::size_t>(tv.pairs[i].first), p.id());
         map.associate(k2.id(), static_cast<std::size_t>(tv.pairs[i].second), p.id());
     }
-    for (data::PointId p : map.point_ids()) map.update_point_appearance(p, ctx.level_scales);
+    for (data::PointId p : map.point_ids())
+        map.update_point_appearance(p, ctx.level_scales);
     map.update_covisibility(k1.id());
     map.update_covisibility(k2.id());
 
@@ -27,12 +29,15 @@ std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& 
     // Scale: median depth of the first keyframe's points becomes 1.
     std::vector<double> depths;
     for (data::PointId id : k1.points()) {
-        if (const data::MapPoint* p = map.point(id)) depths.push_back((k1.world_to_camera() * p->position()).z());
+        if (const data::MapPoint* p = map.point(id))
+            depths.push_back((k1.world_to_camera() * p->position()).z());
     }
     const int tracked = k2.tracked_points();
     if (depths.size() < 50 || tracked < 50) {
-        if (reason != nullptr) *reason = "only " + std::to_string(tracked) + " points survive the first bundle adjustment";
-        for (data::PointId p : map.point_ids()) map.erase_point(p);
+        if (reason != nullptr)
+            *reason = "only " + std::to_string(tracked) + " points survive the first bundle adjustment";
+        for (data::PointId p : map.point_ids())
+            map.erase_point(p);
         map.erase_keyframe(k2.id());
         map.erase_keyframe(k1.id());
         return std::nullopt;
@@ -40,7 +45,8 @@ std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& 
     std::nth_element(depths.begin(), depths.begin() + static_cast<long>(depths.size() / 2), depths.end());
     const double median = depths[depths.size() / 2];
     if (!(median > 0)) {
-        if (reason != nullptr) *reason = "negative median depth";
+        if (reason != nullptr)
+            *reason = "negative median depth";
         return std::nullopt;
     }
     const double s = 1.0 / median;

@@ -2,18 +2,18 @@
 
 #include <map>
 
-
 namespace blindnav::slam {
 
-PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map, const std::set<data::KeyframeId>& active,
-                              data::KeyframeId gauge) {
+PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
+                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge) {
     PreparedBundle out;
     optimize::BaProblem& ba = out.problem;
     std::map<data::KeyframeId, std::size_t> cam_index;
     std::map<data::PointId, std::size_t> point_index;
     auto camera_of = [&](data::KeyframeId id) {
         auto it = cam_index.find(id);
-        if (it != cam_index.end()) return it->second;
+        if (it != cam_index.end())
+            return it->second;
         const data::Keyframe* kf = map.keyframe(id);
         ba.cameras.push_back({kf->world_to_camera(), active.count(id) == 0 || id == gauge});
         out.cameras.push_back(id);
@@ -22,12 +22,15 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map, cons
     };
     for (data::KeyframeId id : active) {
         const data::Keyframe* kf = map.keyframe(id);
-        if (kf == nullptr) continue;
+        if (kf == nullptr)
+            continue;
         camera_of(id);
         for (data::PointId p : kf->points()) {
-            if (p == data::kNone || point_index.count(p)) continue;
+            if (p == data::kNone || point_index.count(p))
+                continue;
             const data::MapPoint* mp = map.point(p);
-            if (mp == nullptr) continue;
+            if (mp == nullptr)
+                continue;
             point_index[p] = ba.points.size();
             ba.points.push_back(mp->position());
             out.points.push_back(p);
@@ -37,7 +40,8 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map, cons
         const data::MapPoint* mp = map.point(out.points[pi]);
         for (const auto& [kf_id, f] : mp->observations()) {
             const data::Keyframe* kf = map.keyframe(kf_id);
-            if (kf == nullptr) continue;
+            if (kf == nullptr)
+                continue;
             const std::size_t ci = camera_of(kf_id);
             const auto& kp = kf->features().keypoints[static_cast<std::size_t>(f)];
             ba.observations.push_back({ci, pi, kf->features().undistorted[static_cast<std::size_t>(f)],
@@ -48,7 +52,8 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map, cons
 }
 
 bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, int iterations) {
-    if (bundle.problem.observations.empty()) return false;
+    if (bundle.problem.observations.empty())
+        return false;
     return optimize::bundle_adjust(ctx.camera, bundle.problem, {iterations, true});
 }
 
@@ -56,21 +61,26 @@ int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& b
     const optimize::BaProblem& ba = bundle.problem;
     for (std::size_t ci = 0; ci < bundle.cameras.size(); ++ci) {
         data::Keyframe* kf = map.keyframe(bundle.cameras[ci]);
-        if (kf != nullptr && !ba.cameras[ci].fixed) kf->set_world_to_camera(ba.cameras[ci].world_to_camera);
+        if (kf != nullptr && !ba.cameras[ci].fixed)
+            kf->set_world_to_camera(ba.cameras[ci].world_to_camera);
     }
     for (std::size_t pi = 0; pi < bundle.points.size(); ++pi) {
-        if (data::MapPoint* p = map.point(bundle.points[pi])) p->set_position(ba.points[pi]);
+        if (data::MapPoint* p = map.point(bundle.points[pi]))
+            p->set_position(ba.points[pi]);
     }
     int removed = 0;
     for (const optimize::BaObservation& o : ba.observations) {
-        if (!o.outlier) continue;
+        if (!o.outlier)
+            continue;
         const data::MapPoint* p = map.point(bundle.points[o.point]);
-        if (p == nullptr || p->observations().count(bundle.cameras[o.camera]) == 0) continue;
+        if (p == nullptr || p->observations().count(bundle.cameras[o.camera]) == 0)
+            continue;
         map.erase_observation(bundle.cameras[o.camera], bundle.points[o.point]);
         ++removed;
     }
     for (data::PointId id : bundle.points) {
-        if (map.point(id) != nullptr) map.update_point_appearance(id, ctx.level_scales);
+        if (map.point(id) != nullptr)
+            map.update_point_appearance(id, ctx.level_scales);
     }
     return removed;
 }
@@ -78,16 +88,19 @@ int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& b
 int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::set<data::KeyframeId>& active,
                             data::KeyframeId gauge, int iterations) {
     PreparedBundle bundle = prepare_bundle(ctx, map, active, gauge);
-    if (!solve_bundle(ctx, bundle, iterations)) return 0;
+    if (!solve_bundle(ctx, bundle, iterations))
+        return 0;
     return apply_bundle(ctx, map, bundle);
 }
 
 void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations) {
     const auto order = map.keyframes_in_order();
-    if (order.empty()) return;
+    if (order.empty())
+        return;
     const std::set<data::KeyframeId> all(order.begin(), order.end());
     bundle_adjust_keyframes(ctx, map, all, order.front(), iterations);
-    for (data::KeyframeId id : order) map.update_covisibility(id);
+    for (data::KeyframeId id : order)
+        map.update_covisibility(id);
 }
 
 }  // namespace blindnav::slam

@@ -14,8 +14,8 @@ namespace blindnav::slam {
 // Optimizes keyframes `active` and every point they observe; other keyframes observing those points
 // are held fixed, and so is `gauge` (the first keyframe fixes the map's frame). Returns the number
 // of outlier observations removed.
-int bundle_adjust_keyframes(const SlamContext& context, data::Map& map, const std::set<data::KeyframeId>& active,
-                            data::KeyframeId gauge, int iterations);
+int bundle_adjust_keyframes(const SlamContext& context, data::Map& map,
+                            const std::set<data::KeyframeId>& active, data::KeyframeId gauge, int iterations);
 
 // The same in three steps, so that the solve (the slow part) runs without the map's lock while
 // tracking goes on: prepare and apply under the lock, solve outside it. apply skips keyframes and
@@ -25,8 +25,8 @@ struct PreparedBundle {
     std::vector<data::KeyframeId> cameras;
     std::vector<data::PointId> points;
 };
-PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map, const std::set<data::KeyframeId>& active,
-                              data::KeyframeId gauge);
+PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
+                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge);
 bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations);
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 

@@ -21,7 +21,8 @@ int optimize_and_prune(const SlamContext& ctx, const data::Map& map, Frame& fram
 
 // Matches the points seen in `last` into `frame` by projecting them at frame.world_to_camera (the
 // prediction). Returns the number of matches.
-int match_from_frame(const SlamContext& ctx, const data::Map& map, const Frame& last, Frame& frame, double radius);
+int match_from_frame(const SlamContext& ctx, const data::Map& map, const Frame& last, Frame& frame,
+                     double radius);
 
 // Matches the features of `kf` that see a map point against all of the frame's features by
 // descriptor (ratio test, one-to-one, consistent rotation). Replaces the frame's matches.
@@ -30,13 +31,14 @@ int match_keyframe_brute_force(const data::Keyframe& kf, Frame& frame, double ra
 // Global relocalization against the candidates, in order: descriptor matching, PnP with RANSAC, robust
 // refinement. Returns the keyframe the accepted pose was found from.
 std::optional<data::KeyframeId> relocalize_against(const SlamContext& ctx, const data::Map& map, Frame& frame,
-                                                   const std::vector<data::KeyframeId>& candidates, int min_inliers);
+                                                   const std::vector<data::KeyframeId>& candidates,
+                                                   int min_inliers);
 
 struct LocalMapResult {
     int inliers = 0;
     data::KeyframeId reference = data::kNone;  // the keyframe sharing most points with the frame
-    std::vector<data::PointId> in_view;          // points predicted visible (for the recorder's statistics)
-    std::vector<data::PointId> newly_matched;    // of those, the ones matched
+    std::vector<data::PointId> in_view;        // points predicted visible (for the recorder's statistics)
+    std::vector<data::PointId> newly_matched;  // of those, the ones matched
 };
 // Local map tracking: projects the points of the keyframes that share points with the frame, and of
 // their best covisible neighbours (plus `extra_keyframes`), matches them, refines the pose.

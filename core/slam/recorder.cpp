@@ -7,18 +7,6 @@
 namespace blindnav::slam {
 namespace {
 
-SlamContext make_context(const camera::CameraSettings& s, const feature::OrbExtractor& e) {
-    SlamContext c;
-    const camera::PinholeCamera& cam = s.camera;
-    c.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
-    c.width = cam.width();
-    c.height = cam.height();
-    c.scale_factor = e.scale_factor();
-    c.level_scales = e.scales();
-    c.level_sigma2 = e.sigma2();
-    return c;
-}
-
 camera::OrbSettings doubled(camera::OrbSettings s) {
     s.n_features *= 2;
     return s;
@@ -31,15 +19,18 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_),
-      tracker_(ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
-               [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
-    ctx_ = make_context(settings, extractor_);
-    if (!options_.sequential) thread_ = std::thread([this] { mapping_loop(); });
+      tracker_(
+          ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
+          [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
+    ctx_ = make_slam_context(settings, extractor_);
+    if (!options_.sequential)
+        thread_ = std::thread([this] { mapping_loop(); });
 }
 
 Recorder::~Recorder() {
     stop_.store(true);
-    if (thread_.joinable()) thread_.join();
+    if (thread_.joinable())
+        thread_.join();
 }
 
 void Recorder::on_keyframe(data::KeyframeId id) {
@@ -47,7 +38,8 @@ void Recorder::on_keyframe(data::KeyframeId id) {
         pending_.push_back(id);
         return;
     }
-    while (!queue_.push(id)) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    while (!queue_.push(id))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
 }
 
 void Recorder::mapping_loop() {
@@ -59,14 +51,16 @@ void Recorder::mapping_loop() {
             continue;
         }
         busy_.store(false);
-        if (stop_.load()) return;
+        if (stop_.load())
+            return;
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
 }
 
 void Recorder::finish() {
     if (!options_.sequential) {
-        while (queue_.size_approx() > 0 || busy_.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        while (queue_.size_approx() > 0 || busy_.load())
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (options_.final_global_bundle_adjustment) {
         auto lock = map_.lock();
@@ -79,7 +73,8 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     Frame frame;
     frame.index = next_index_++;
     frame.stamp = stamp;
-    (tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_).extract(grey, frame.features);
+    (tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_)
+        .extract(grey, frame.features);
     index_features(frame, ctx_.width, ctx_.height);
     const auto extracted = std::chrono::steady_clock::now();
     const TrackResult r = tracker_.track(std::move(frame));
@@ -98,18 +93,21 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
         }
     }
     rec.extract_ms = std::chrono::duration<double, std::milli>(extracted - start).count();
-    rec.track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    rec.track_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     frames_.push_back(rec);
     for (const auto& b : r.backfilled) {
         for (FrameRecord& f : frames_) {
-            if (f.index != b.index) continue;
+            if (f.index != b.index)
+                continue;
             f.state = TrackingState::ok;
             f.reference = b.reference;
             f.camera_from_reference = b.camera_from_reference;
             f.note = "localized after initialization";
         }
     }
-    for (data::KeyframeId id : pending_) mapper_.process(id);
+    for (data::KeyframeId id : pending_)
+        mapper_.process(id);
     pending_.clear();
     return frames_.back();
 }
@@ -118,9 +116,11 @@ std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory() cons
     auto lock = map_.lock();
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> out;
     for (const FrameRecord& f : frames_) {
-        if (f.state != TrackingState::ok) continue;
+        if (f.state != TrackingState::ok)
+            continue;
         const data::Keyframe* ref = map_.keyframe(f.reference);
-        const Eigen::Isometry3d tcw = ref != nullptr ? f.camera_from_reference * ref->world_to_camera() : f.world_to_camera;
+        const Eigen::Isometry3d tcw =
+            ref != nullptr ? f.camera_from_reference * ref->world_to_camera() : f.world_to_camera;
         out.emplace_back(f.stamp, tcw.inverse());
     }
     return out;

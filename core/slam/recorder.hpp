@@ -40,7 +40,7 @@ struct FrameRecord {
 };
 
 class Recorder {
-public:
+  public:
     Recorder(const camera::CameraSettings& settings, RecorderOptions options = {});
     ~Recorder();
     Recorder(const Recorder&) = delete;
@@ -60,7 +60,7 @@ public:
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory() const;
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> keyframe_trajectory() const;
 
-private:
+  private:
     void on_keyframe(data::KeyframeId id);
     void mapping_loop();
 

@@ -3,17 +3,34 @@
 
 #include <vector>
 
+#include "core/camera/camera_settings.hpp"
 #include "core/camera/pinhole_camera.hpp"
+#include "core/feature/orb_extractor.hpp"
 
 namespace blindnav::slam {
 
 struct SlamContext {
-    camera::PinholeCamera camera;   // ideal pinhole: features are undistorted before use
+    camera::PinholeCamera camera;  // ideal pinhole: features are undistorted before use
     int width = 0, height = 0;
     double scale_factor = 1.2;
     std::vector<double> level_scales;  // scale of each pyramid level
     std::vector<double> level_sigma2;  // its pixel noise variance
     int levels() const { return static_cast<int>(level_scales.size()); }
 };
+
+// The context for a camera and the extractor that feeds it (features are undistorted, so the
+// context's camera is the ideal pinhole of the same intrinsics).
+inline SlamContext make_slam_context(const camera::CameraSettings& settings,
+                                     const feature::OrbExtractor& extractor) {
+    SlamContext c;
+    const camera::PinholeCamera& cam = settings.camera;
+    c.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
+    c.width = cam.width();
+    c.height = cam.height();
+    c.scale_factor = extractor.scale_factor();
+    c.level_scales = extractor.scales();
+    c.level_sigma2 = extractor.sigma2();
+    return c;
+}
 
 }  // namespace blindnav::slam

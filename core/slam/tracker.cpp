@@ -16,23 +16,31 @@
 namespace blindnav::slam {
 namespace {
 
-constexpr int kInitWindow = 100;           // pixels, initialization search window
-constexpr int kInitMaxWaitFrames = 40;     // a reference older than this is replaced
+constexpr int kInitWindow = 100;        // pixels, initialization search window
+constexpr int kInitMaxWaitFrames = 40;  // a reference older than this is replaced
 
 }  // namespace
 
 const char* to_string(TrackingState s) {
     switch (s) {
-        case TrackingState::initializing: return "initializing";
-        case TrackingState::ok: return "ok";
-        case TrackingState::lost: return "lost";
+        case TrackingState::initializing:
+            return "initializing";
+        case TrackingState::ok:
+            return "ok";
+        case TrackingState::lost:
+            return "lost";
     }
     return "?";
 }
 
-Tracker::Tracker(const SlamContext& context, data::Map& map, std::function<void(data::KeyframeId)> on_keyframe,
-                 std::function<bool()> mapping_idle, TrackerOptions options)
-    : ctx_(context), map_(map), on_keyframe_(std::move(on_keyframe)), mapping_idle_(std::move(mapping_idle)), options_(options) {}
+Tracker::Tracker(const SlamContext& context, data::Map& map,
+                 std::function<void(data::KeyframeId)> on_keyframe, std::function<bool()> mapping_idle,
+                 TrackerOptions options)
+    : ctx_(context),
+      map_(map),
+      on_keyframe_(std::move(on_keyframe)),
+      mapping_idle_(std::move(mapping_idle)),
+      options_(options) {}
 
 TrackResult Tracker::track(Frame frame) {
     if (state_ == TrackingState::initializing) {
@@ -108,8 +116,8 @@ TrackResult Tracker::initialize(Frame& frame) {
         r.note = "waiting for movement";
         return r;
     }
-    const std::vector<int> m12 =
-        match::match_in_window(init_reference_->features, frame.features, frame.grid, init_search_centres_, kInitWindow);
+    const std::vector<int> m12 = match::match_in_window(init_reference_->features, frame.features, frame.grid,
+                                                        init_search_centres_, kInitWindow);
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
         init_reference_ = frame;
@@ -119,10 +127,12 @@ TrackResult Tracker::initialize(Frame& frame) {
         return r;
     }
     for (std::size_t i = 0; i < m12.size(); ++i) {
-        if (m12[i] >= 0) init_search_centres_[i] = frame.features.undistorted[static_cast<std::size_t>(m12[i])];
+        if (m12[i] >= 0)
+            init_search_centres_[i] = frame.features.undistorted[static_cast<std::size_t>(m12[i])];
     }
     std::string why;
-    const auto tv = solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
+    const auto tv =
+        solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
     if (!tv) {
         r.note = why;
         init_frames_.push_back(frame);
@@ -160,13 +170,15 @@ TrackResult Tracker::initialize(Frame& frame) {
 
 // The frames between the two initial keyframes were seen before any map existed: localize them now
 // against it, starting from a pose interpolated between the two keyframes.
-void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId second, std::uint64_t second_index) {
+void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId second,
+                       std::uint64_t second_index) {
     const data::Keyframe* k1 = map_.keyframe(first);
     const data::Keyframe* k2 = map_.keyframe(second);
     const Eigen::Isometry3d t1 = k1->world_to_camera(), t2 = k2->world_to_camera();
     const Eigen::Quaterniond q1(t1.linear()), q2(t2.linear());
     for (Frame& f : init_frames_) {
-        const double u = static_cast<double>(f.index - k1->frame_index()) / static_cast<double>(second_index - k1->frame_index());
+        const double u = static_cast<double>(f.index - k1->frame_index()) /
+                         static_cast<double>(second_index - k1->frame_index());
         f.world_to_camera.linear() = q1.slerp(u, q2).toRotationMatrix();
         f.world_to_camera.translation() = (1 - u) * t1.translation() + u * t2.translation();
         f.reset_matches();
@@ -174,13 +186,17 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
         for (const data::Keyframe* kf : {k1, k2}) {
             for (std::size_t i = 0; i < kf->points().size(); ++i) {
                 const data::MapPoint* p = map_.point(kf->point(i));
-                if (p == nullptr) continue;
+                if (p == nullptr)
+                    continue;
                 const Eigen::Vector3d pc = f.world_to_camera * p->position();
-                if (pc.z() <= 0) continue;
+                if (pc.z() <= 0)
+                    continue;
                 const Eigen::Vector2d px = project(ctx_.camera, pc);
-                if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height) continue;
+                if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height)
+                    continue;
                 const int level = kf->features().keypoints[i].octave;
-                pts.push_back({p->id(), px, level, p->descriptor(), 20.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
+                pts.push_back({p->id(), px, level, p->descriptor(),
+                               20.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
             }
         }
         match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
@@ -191,21 +207,27 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
     init_frames_.clear();
 }
 
-int Tracker::optimize_and_prune(Frame& frame) { return slam::optimize_and_prune(ctx_, map_, frame); }
+int Tracker::optimize_and_prune(Frame& frame) {
+    return slam::optimize_and_prune(ctx_, map_, frame);
+}
 
 bool Tracker::track_with_motion_model(Frame& frame) {
     frame.world_to_camera = *velocity_ * last_.world_to_camera;
     for (double radius : {15.0, 30.0}) {
-        if (match_from_frame(ctx_, map_, last_, frame, radius) >= 20) break;
+        if (match_from_frame(ctx_, map_, last_, frame, radius) >= 20)
+            break;
     }
-    if (frame.matched() < 20) return false;
+    if (frame.matched() < 20)
+        return false;
     return optimize_and_prune(frame) >= 10;
 }
 
 bool Tracker::track_reference_keyframe(Frame& frame) {
     const data::Keyframe* ref = map_.keyframe(reference_kf_);
-    if (ref == nullptr) return false;
-    if (match_keyframe_brute_force(*ref, frame, 0.7) < 15) return false;
+    if (ref == nullptr)
+        return false;
+    if (match_keyframe_brute_force(*ref, frame, 0.7) < 15)
+        return false;
     frame.world_to_camera = last_.world_to_camera;
     return optimize_and_prune(frame) >= 10;
 }
@@ -216,7 +238,8 @@ bool Tracker::relocalize(Frame& frame) {
     const auto order = map_.keyframes_in_order();
     std::vector<data::KeyframeId> candidates;
     for (std::size_t k = order.size(); k-- > 0;) {
-        if (order.size() - k <= 10 || k % 5 == 0) candidates.push_back(order[k]);
+        if (order.size() - k <= 10 || k % 5 == 0)
+            candidates.push_back(order[k]);
     }
     if (const auto found = relocalize_against(ctx_, map_, frame, candidates, 30)) {
         reference_kf_ = *found;
@@ -227,39 +250,46 @@ bool Tracker::relocalize(Frame& frame) {
 
 int Tracker::track_local_map(Frame& frame) {
     const LocalMapResult r = slam::track_local_map(ctx_, map_, frame);
-    if (r.reference != data::kNone) reference_kf_ = r.reference;
+    if (r.reference != data::kNone)
+        reference_kf_ = r.reference;
     // Recording keeps the statistics that decide which points are worth keeping.
     for (data::PointId id : r.in_view) {
-        if (data::MapPoint* p = map_.point(id)) p->increase_visible();
+        if (data::MapPoint* p = map_.point(id))
+            p->increase_visible();
     }
     for (data::PointId id : r.newly_matched) {
-        if (data::MapPoint* p = map_.point(id)) p->increase_found();
+        if (data::MapPoint* p = map_.point(id))
+            p->increase_found();
     }
     return r.inliers;
 }
 
 bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const data::Keyframe* ref = map_.keyframe(reference_kf_);
-    if (ref == nullptr) return true;
+    if (ref == nullptr)
+        return true;
     const int min_obs = map_.keyframe_count() <= 2 ? 2 : 3;
     int ref_tracked = 0;
     for (data::PointId id : ref->points()) {
-        if (const data::MapPoint* p = map_.point(id); p != nullptr && p->observation_count() >= min_obs) ++ref_tracked;
+        if (const data::MapPoint* p = map_.point(id); p != nullptr && p->observation_count() >= min_obs)
+            ++ref_tracked;
     }
     const std::uint64_t since = frame.index - last_keyframe_frame_;
     const bool timeout = since >= static_cast<std::uint64_t>(options_.max_frames_between_keyframes);
     const bool idle = mapping_idle_();
     const bool weak = inliers < 0.9 * ref_tracked && inliers > 15;
     const bool critical = inliers < 0.5 * ref_tracked;
-    const bool spaced = since >= static_cast<std::uint64_t>(options_.min_frames_between_keyframes) || critical;
+    const bool spaced =
+        since >= static_cast<std::uint64_t>(options_.min_frames_between_keyframes) || critical;
     return (timeout || (idle && spaced)) && weak;
 }
 
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
-    data::Keyframe& kf =
-        map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera, ctx_.width, ctx_.height);
+    data::Keyframe& kf = map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera,
+                                           ctx_.width, ctx_.height);
     for (std::size_t i = 0; i < frame.points.size(); ++i) {
-        if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr) map_.associate(kf.id(), i, frame.points[i]);
+        if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr)
+            map_.associate(kf.id(), i, frame.points[i]);
     }
     reference_kf_ = kf.id();
     last_keyframe_frame_ = frame.index;

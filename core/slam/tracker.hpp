@@ -18,11 +18,11 @@ const char* to_string(TrackingState state);
 
 struct TrackResult {
     TrackingState state = TrackingState::initializing;
-    int inliers = 0;                         // map points the pose rests on
-    bool keyframe = false;                   // the frame became a keyframe
+    int inliers = 0;        // map points the pose rests on
+    bool keyframe = false;  // the frame became a keyframe
     data::KeyframeId reference = data::kNone;
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();  // valid when ok
-    std::string note;                        // why initializing/lost, for people
+    std::string note;  // why initializing/lost, for people
     // Frames seen while initializing, localized once the first map exists (record mode only).
     struct Backfilled {
         std::uint64_t index;
@@ -33,13 +33,13 @@ struct TrackResult {
 };
 
 struct TrackerOptions {
-    int max_frames_between_keyframes = 30;   // one per second at 30 fps at least
-    int min_frames_between_keyframes = 3;    // unless tracking is about to fail
+    int max_frames_between_keyframes = 30;  // one per second at 30 fps at least
+    int min_frames_between_keyframes = 3;   // unless tracking is about to fail
     int min_inliers = 30;
 };
 
 class Tracker {
-public:
+  public:
     // `on_keyframe` receives each new keyframe (local mapping); `mapping_idle` says whether it can
     // take one now.
     Tracker(const SlamContext& context, data::Map& map, std::function<void(data::KeyframeId)> on_keyframe,
@@ -48,9 +48,10 @@ public:
     TrackResult track(Frame frame);
     TrackingState state() const { return state_; }
 
-private:
+  private:
     TrackResult initialize(Frame& frame);
-    void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second, std::uint64_t second_index);
+    void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second,
+                  std::uint64_t second_index);
     bool track_with_motion_model(Frame& frame);
     bool track_reference_keyframe(Frame& frame);
     bool relocalize(Frame& frame);
@@ -68,7 +69,7 @@ private:
     TrackingState state_ = TrackingState::initializing;
     std::optional<Frame> init_reference_;
     std::vector<Eigen::Vector2d> init_search_centres_;  // where each reference feature was last matched
-    std::vector<Frame> init_frames_;                     // frames after the reference, for backfilling
+    std::vector<Frame> init_frames_;                    // frames after the reference, for backfilling
     Frame last_;
     std::optional<Eigen::Isometry3d> velocity_;  // last-to-current motion (world-to-camera)
     data::KeyframeId reference_kf_ = data::kNone;

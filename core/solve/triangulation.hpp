@@ -20,8 +20,9 @@ struct TriangulationCheck {
 
 // Triangulates undistorted pixels x1, x2 seen from world-to-camera poses t1, t2 of the ideal
 // camera; nothing when a check fails.
-std::optional<Eigen::Vector3d> triangulate_checked(const camera::PinholeCamera& camera, const Eigen::Isometry3d& t1,
-                                                   const Eigen::Isometry3d& t2, const Eigen::Vector2d& x1,
-                                                   const Eigen::Vector2d& x2, const TriangulationCheck& check);
+std::optional<Eigen::Vector3d> triangulate_checked(const camera::PinholeCamera& camera,
+                                                   const Eigen::Isometry3d& t1, const Eigen::Isometry3d& t2,
+                                                   const Eigen::Vector2d& x1, const Eigen::Vector2d& x2,
+                                                   const TriangulationCheck& check);
 
 }  // namespace blindnav::solve

@@ -15,8 +15,10 @@ namespace {
 constexpr double kChi2Score = 5.991;  // the score's constant (2 dof, 95 %)
 constexpr double kChi2Line = 3.841;   // point-to-epipolar-line test (1 dof, 95 %)
 
-double homography_score(const cv::Mat& h, const std::vector<cv::Point2f>& p1, const std::vector<cv::Point2f>& p2) {
-    if (h.empty()) return 0;
+double homography_score(const cv::Mat& h, const std::vector<cv::Point2f>& p1,
+                        const std::vector<cv::Point2f>& p2) {
+    if (h.empty())
+        return 0;
     Eigen::Matrix3d h12;
     cv::cv2eigen(h, h12);
     const Eigen::Matrix3d h21 = h12.inverse();
@@ -26,13 +28,16 @@ double homography_score(const cv::Mat& h, const std::vector<cv::Point2f>& p1, co
         const Eigen::Vector3d ab = h12 * a, ba = h21 * b;
         const double e2 = (ab.hnormalized() - b.head<2>()).squaredNorm();
         const double e1 = (ba.hnormalized() - a.head<2>()).squaredNorm();
-        if (e1 < kChi2Score && e2 < kChi2Score) score += (kChi2Score - e1) + (kChi2Score - e2);
+        if (e1 < kChi2Score && e2 < kChi2Score)
+            score += (kChi2Score - e1) + (kChi2Score - e2);
     }
     return score;
 }
 
-double fundamental_score(const cv::Mat& f, const std::vector<cv::Point2f>& p1, const std::vector<cv::Point2f>& p2) {
-    if (f.empty()) return 0;
+double fundamental_score(const cv::Mat& f, const std::vector<cv::Point2f>& p1,
+                         const std::vector<cv::Point2f>& p2) {
+    if (f.empty())
+        return 0;
     Eigen::Matrix3d f21;
     cv::cv2eigen(f, f21);
     double score = 0;
@@ -41,7 +46,8 @@ double fundamental_score(const cv::Mat& f, const std::vector<cv::Point2f>& p1, c
         const Eigen::Vector3d l2 = f21 * a, l1 = f21.transpose() * b;
         const double d2 = std::pow(l2.dot(b), 2) / (l2.head<2>().squaredNorm() + 1e-18);
         const double d1 = std::pow(l1.dot(a), 2) / (l1.head<2>().squaredNorm() + 1e-18);
-        if (d1 < kChi2Line && d2 < kChi2Line) score += (kChi2Score - d1) + (kChi2Score - d2);
+        if (d1 < kChi2Line && d2 < kChi2Line)
+            score += (kChi2Score - d1) + (kChi2Score - d2);
     }
     return score;
 }
@@ -54,9 +60,9 @@ struct Candidate {
 };
 
 // Triangulates the inlier pairs for one relative pose; keeps what passes the checks.
-Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3d& r, const Eigen::Vector3d& t,
-                          const std::vector<std::pair<int, int>>& pairs, const feature::Features& f1,
-                          const feature::Features& f2) {
+Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3d& r,
+                          const Eigen::Vector3d& t, const std::vector<std::pair<int, int>>& pairs,
+                          const feature::Features& f1, const feature::Features& f2) {
     Candidate c;
     c.t21.linear() = r;
     c.t21.translation() = t.normalized();
@@ -65,11 +71,14 @@ Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3
     check.sigma2_1 = check.sigma2_2 = 4.0;
     std::vector<double> parallaxes;
     for (const auto& [i, j] : pairs) {
-        const auto x = triangulate_checked(cam, Eigen::Isometry3d::Identity(), c.t21, f1.undistorted[static_cast<std::size_t>(i)],
+        const auto x = triangulate_checked(cam, Eigen::Isometry3d::Identity(), c.t21,
+                                           f1.undistorted[static_cast<std::size_t>(i)],
                                            f2.undistorted[static_cast<std::size_t>(j)], check);
-        if (!x) continue;
+        if (!x)
+            continue;
         const Eigen::Vector3d ray1 = x->normalized();
-        const Eigen::Vector3d ray2 = (*x - (-(c.t21.linear().transpose() * c.t21.translation()))).normalized();
+        const Eigen::Vector3d ray2 =
+            (*x - (-(c.t21.linear().transpose() * c.t21.translation()))).normalized();
         parallaxes.push_back(std::acos(std::clamp(ray1.dot(ray2), -1.0, 1.0)) * 180.0 / CV_PI);
         c.pairs.emplace_back(i, j);
         c.points.push_back(*x);
@@ -85,17 +94,20 @@ Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3
 
 }  // namespace
 
-std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& cam, const feature::Features& f1,
-                                                 const feature::Features& f2, const std::vector<int>& matches12,
+std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& cam,
+                                                 const feature::Features& f1, const feature::Features& f2,
+                                                 const std::vector<int>& matches12,
                                                  const TwoViewOptions& options, std::string* reason) {
     auto fail = [&](const std::string& why) -> std::optional<TwoViewResult> {
-        if (reason != nullptr) *reason = why;
+        if (reason != nullptr)
+            *reason = why;
         return std::nullopt;
     };
     std::vector<cv::Point2f> p1, p2;
     std::vector<std::pair<int, int>> all;
     for (std::size_t i = 0; i < matches12.size(); ++i) {
-        if (matches12[i] < 0) continue;
+        if (matches12[i] < 0)
+            continue;
         const auto j = static_cast<std::size_t>(matches12[i]);
         p1.emplace_back(static_cast<float>(f1.undistorted[i].x()), static_cast<float>(f1.undistorted[i].y()));
         p2.emplace_back(static_cast<float>(f2.undistorted[j].x()), static_cast<float>(f2.undistorted[j].y()));
@@ -109,7 +121,8 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
     const cv::Mat f = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC, 1.0, 0.999, mask_f);
     const double sh = homography_score(h, p1, p2);
     const double sf = fundamental_score(f.rows == 3 ? f : cv::Mat(), p1, p2);
-    if (sh + sf <= 0) return fail("no model fits");
+    if (sh + sf <= 0)
+        return fail("no model fits");
     const bool use_h = sh / (sh + sf) > 0.45;
 
     cv::Mat k_cv;
@@ -117,7 +130,8 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
     const cv::Mat& mask = use_h ? mask_h : mask_f;
     std::vector<std::pair<int, int>> inliers;
     for (std::size_t k = 0; k < all.size(); ++k) {
-        if (mask.at<uchar>(static_cast<int>(k))) inliers.push_back(all[k]);
+        if (mask.at<uchar>(static_cast<int>(k)))
+            inliers.push_back(all[k]);
     }
     std::vector<Candidate> candidates;
     if (use_h) {
@@ -128,7 +142,8 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
             Eigen::Vector3d t;
             cv::cv2eigen(rs[s], r);
             cv::cv2eigen(ts[s], t);
-            if (t.norm() < 1e-9) continue;  // a pure rotation
+            if (t.norm() < 1e-9)
+                continue;  // a pure rotation
             candidates.push_back(triangulate_all(cam, r, t, inliers, f1, f2));
         }
     } else {
@@ -143,7 +158,8 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
         // The fundamental matrix chose the model; the pose comes from the calibrated five-point
         // essential matrix on its inliers, which is far better conditioned than K^T F K
         // (measured: 9.5 deg translation direction error from K^T F K at 0.5 px noise).
-        const cv::Mat e = q1.size() >= 8 ? cv::findEssentialMat(q1, q2, k_cv, cv::RANSAC, 0.999, 1.0) : cv::Mat();
+        const cv::Mat e =
+            q1.size() >= 8 ? cv::findEssentialMat(q1, q2, k_cv, cv::RANSAC, 0.999, 1.0) : cv::Mat();
         if (e.rows == 3 && e.cols == 3) {
             cv::recoverPose(e, q1, q2, k_cv, r_cv, t_cv);
             Eigen::Matrix3d r;
@@ -153,8 +169,10 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
             candidates.push_back(triangulate_all(cam, r, t, inliers, f1, f2));
         }
     }
-    if (candidates.empty()) return fail("no pose from the " + std::string(use_h ? "homography" : "fundamental matrix"));
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.points.size() > b.points.size(); });
+    if (candidates.empty())
+        return fail("no pose from the " + std::string(use_h ? "homography" : "fundamental matrix"));
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.points.size() > b.points.size(); });
     const Candidate& best = candidates.front();
     if (candidates.size() > 1 && candidates[1].points.size() > 0.75 * best.points.size()) {
         return fail("ambiguous homography decomposition");
@@ -162,11 +180,12 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
     if (static_cast<int>(best.points.size()) < options.min_triangulated) {
         return fail("only " + std::to_string(best.points.size()) + " points triangulated");
     }
-    if (best.points.size() < 0.7 * inliers.size()) return fail("too few inliers triangulate");
+    if (best.points.size() < 0.7 * inliers.size())
+        return fail("too few inliers triangulate");
     if (best.parallax_deg < options.min_parallax_deg) {
-        return fail("not enough parallax (" + std::to_string(best.parallax_deg) + " deg, " + (use_h ? "homography" : "fundamental") +
-                    ", " + std::to_string(best.points.size()) + "/" + std::to_string(inliers.size()) +
-                    " inliers triangulated): move, do not only turn");
+        return fail("not enough parallax (" + std::to_string(best.parallax_deg) + " deg, " +
+                    (use_h ? "homography" : "fundamental") + ", " + std::to_string(best.points.size()) + "/" +
+                    std::to_string(inliers.size()) + " inliers triangulated): move, do not only turn");
     }
     TwoViewResult r;
     r.camera2_from_camera1 = best.t21;

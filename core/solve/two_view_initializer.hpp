@@ -19,9 +19,9 @@ namespace blindnav::solve {
 
 struct TwoViewResult {
     Eigen::Isometry3d camera2_from_camera1 = Eigen::Isometry3d::Identity();  // |t| = 1
-    std::vector<std::pair<int, int>> pairs;    // (feature in 1, feature in 2) of the triangulated points
-    std::vector<Eigen::Vector3d> points;        // in camera 1's frame
-    std::string model;                          // "homography" or "fundamental"
+    std::vector<std::pair<int, int>> pairs;  // (feature in 1, feature in 2) of the triangulated points
+    std::vector<Eigen::Vector3d> points;     // in camera 1's frame
+    std::string model;                       // "homography" or "fundamental"
     double parallax_deg = 0;
 };
 
@@ -33,8 +33,9 @@ struct TwoViewOptions {
 
 // `camera` is the ideal pinhole; `matches12[i]` is the feature of image 2 matched to feature i of
 // image 1, or -1. On failure returns nothing and says why in `reason`.
-std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& camera, const feature::Features& f1,
-                                                 const feature::Features& f2, const std::vector<int>& matches12,
+std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& camera,
+                                                 const feature::Features& f1, const feature::Features& f2,
+                                                 const std::vector<int>& matches12,
                                                  const TwoViewOptions& options, std::string* reason);
 
 }  // namespace blindnav::solve

@@ -19,10 +19,15 @@ void run(benchmark::State& state, const char* model) {
     const auto manifest = blindnav::detect::load_manifest(BLINDNAV_MANIFEST);
     blindnav::detect::Detector detector(blindnav::detect::find_model(manifest, model), dir);
     detector.detect(image);  // warm-up: first inference allocates the network's buffers
-    for (auto _ : state) benchmark::DoNotOptimize(detector.detect(image).size());
+    for (auto _ : state)
+        benchmark::DoNotOptimize(detector.detect(image).size());
 }
-void BM_YoloFastest(benchmark::State& state) { run(state, "yolo-fastest-1.1-xl"); }
-void BM_YoloxNano(benchmark::State& state) { run(state, "yolox-nano"); }
+void BM_YoloFastest(benchmark::State& state) {
+    run(state, "yolo-fastest-1.1-xl");
+}
+void BM_YoloxNano(benchmark::State& state) {
+    run(state, "yolox-nano");
+}
 BENCHMARK(BM_YoloFastest)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_YoloxNano)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -19,7 +19,8 @@ const std::vector<std::uint8_t>& big_map() {
         data::Map map;
         test::build_fixture_map(map, 1000, 60000, 3);
         const place::Vocabulary v = place::train_vocabulary(map);
-        return mapfile::encode(test::fixture_settings(), map, {{mapfile::tag(place::kVocabularySection), v.serialize()}});
+        return mapfile::encode(test::fixture_settings(), map,
+                               {{mapfile::tag(place::kVocabularySection), v.serialize()}});
     }();
     return bytes;
 }
@@ -29,20 +30,24 @@ void BM_LoadMap1000Keyframes(benchmark::State& state) {
     std::size_t features = 0;
     double decode_ms = 0, vocabulary_ms = 0, index_ms = 0;
     using clock = std::chrono::steady_clock;
-    auto ms = [](clock::time_point a) { return std::chrono::duration<double, std::milli>(clock::now() - a).count(); };
+    auto ms = [](clock::time_point a) {
+        return std::chrono::duration<double, std::milli>(clock::now() - a).count();
+    };
     for (auto _ : state) {
         auto t = clock::now();
         mapfile::RouteMap route = mapfile::decode(bytes.data(), bytes.size(), "bench");
         decode_ms += ms(t);
         t = clock::now();
-        place::Vocabulary v = place::Vocabulary::deserialize(route.extra_sections.at(mapfile::tag(place::kVocabularySection)), "bench");
+        place::Vocabulary v = place::Vocabulary::deserialize(
+            route.extra_sections.at(mapfile::tag(place::kVocabularySection)), "bench");
         vocabulary_ms += ms(t);
         t = clock::now();
         slam::Localizer localizer(route.settings, *route.map, std::move(v));
         index_ms += ms(t);
         benchmark::DoNotOptimize(&localizer);
         features = 0;
-        for (data::KeyframeId id : route.map->keyframes_in_order()) features += route.map->keyframe(id)->features().size();
+        for (data::KeyframeId id : route.map->keyframes_in_order())
+            features += route.map->keyframe(id)->features().size();
     }
     const double n = static_cast<double>(state.iterations());
     state.counters["decode_ms"] = decode_ms / n;

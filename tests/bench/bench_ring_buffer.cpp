@@ -27,11 +27,13 @@ void BM_TwoThreads(benchmark::State& state) {
         std::thread consumer([&] {
             int got = 0;
             while (got < kBatch) {
-                if (rb.pop()) ++got;
+                if (rb.pop())
+                    ++got;
             }
         });
         for (std::uint64_t i = 0; i < kBatch;) {
-            if (rb.push(i)) ++i;
+            if (rb.push(i))
+                ++i;
         }
         consumer.join();
     }

@@ -27,7 +27,8 @@ void BM_RenderIdeal(benchmark::State& state) {
         renderer.render(samples[i++ % samples.size()].camera_to_world, target);
         benchmark::DoNotOptimize(target.bgr.data);
     }
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderIdeal)->Unit(benchmark::kMillisecond);
 
@@ -35,10 +36,12 @@ void BM_FullFrame(benchmark::State& state) {
     auto& sim = simulation();
     std::size_t i = 0;
     for (auto _ : state) {
-        auto f = sim.frame(blindnav::sim::Pass::navigate, i++ % sim.frame_count(blindnav::sim::Pass::navigate));
+        auto f =
+            sim.frame(blindnav::sim::Pass::navigate, i++ % sim.frame_count(blindnav::sim::Pass::navigate));
         benchmark::DoNotOptimize(f.bgr.data);
     }
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["fps"] =
+        benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FullFrame)->Unit(benchmark::kMillisecond);
 

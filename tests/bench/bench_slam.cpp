@@ -34,10 +34,13 @@ Fixture& fixture() {
         sim::SceneSpec spec;
         spec.route = sim::named_route("straight");
         spec.seed = 3;
-        x.sim = std::make_unique<sim::Simulation>(spec, sim::SimCamera{}, sim::load_photos(BLINDNAV_SHARED_DIR "/photos"));
+        x.sim = std::make_unique<sim::Simulation>(spec, sim::SimCamera{},
+                                                  sim::load_photos(BLINDNAV_SHARED_DIR "/photos"));
         x.settings.camera = x.sim->camera().pinhole();
-        for (std::size_t i = 0; i < x.sim->frame_count(sim::Pass::record); ++i) x.record.push_back(grey_of(x.sim->frame(sim::Pass::record, i).bgr));
-        for (std::size_t i = 0; i < x.sim->frame_count(sim::Pass::navigate); ++i) x.navigate.push_back(grey_of(x.sim->frame(sim::Pass::navigate, i).bgr));
+        for (std::size_t i = 0; i < x.sim->frame_count(sim::Pass::record); ++i)
+            x.record.push_back(grey_of(x.sim->frame(sim::Pass::record, i).bgr));
+        for (std::size_t i = 0; i < x.sim->frame_count(sim::Pass::navigate); ++i)
+            x.navigate.push_back(grey_of(x.sim->frame(sim::Pass::navigate, i).bgr));
         return x;
     }();
     return f;
@@ -75,11 +78,13 @@ void BM_RecordRoutePerFrame(benchmark::State& state) {
     auto& f = fixture();
     for (auto _ : state) {
         slam::Recorder rec(f.settings, {.sequential = true});
-        for (std::size_t i = 0; i < f.record.size(); ++i) rec.process(f.record[i], Timestamp::from_seconds(i / 30.0));
+        for (std::size_t i = 0; i < f.record.size(); ++i)
+            rec.process(f.record[i], Timestamp::from_seconds(i / 30.0));
         rec.finish();
         benchmark::DoNotOptimize(rec.map().point_count());
     }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(f.record.size()));
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(f.record.size()));
 }
 BENCHMARK(BM_RecordRoutePerFrame)->Unit(benchmark::kSecond)->Iterations(1);
 
@@ -87,7 +92,8 @@ void BM_LocalizeFrame(benchmark::State& state) {
     auto& f = fixture();
     static slam::Recorder* rec = [&f] {
         auto* r = new slam::Recorder(f.settings, {.sequential = true});
-        for (std::size_t i = 0; i < f.record.size(); ++i) r->process(f.record[i], Timestamp::from_seconds(i / 30.0));
+        for (std::size_t i = 0; i < f.record.size(); ++i)
+            r->process(f.record[i], Timestamp::from_seconds(i / 30.0));
         r->finish();
         r->map().drop_unmatched_features();
         return r;
@@ -95,7 +101,8 @@ void BM_LocalizeFrame(benchmark::State& state) {
     slam::Localizer localizer(f.settings, rec->map(), place::train_vocabulary(rec->map()));
     std::size_t i = 0;
     for (auto _ : state) {
-        const auto r = localizer.process(f.navigate[i % f.navigate.size()], Timestamp::from_seconds(static_cast<double>(i) / 30.0));
+        const auto r = localizer.process(f.navigate[i % f.navigate.size()],
+                                         Timestamp::from_seconds(static_cast<double>(i) / 30.0));
         ++i;
         benchmark::DoNotOptimize(r.inliers);
     }

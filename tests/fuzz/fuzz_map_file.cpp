@@ -16,7 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         bytes[0] = 'B';  // the magic's first byte carries the harness's switch
         const std::uint64_t payload = size - 32;
         std::memcpy(bytes.data() + 16, &payload, 8);
-        const auto crc = static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), bytes.data() + 32, static_cast<uInt>(payload)));
+        const auto crc = static_cast<std::uint32_t>(
+            crc32(crc32(0L, Z_NULL, 0), bytes.data() + 32, static_cast<uInt>(payload)));
         std::memcpy(bytes.data() + 24, &crc, 4);
     }
     try {

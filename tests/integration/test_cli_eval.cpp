@@ -14,10 +14,11 @@ namespace {
 const std::string kExe = BLINDNAV_EXE;
 
 class CliEval : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         gt_ = test::shared_path("data/kitti07_first160/groundtruth_tum.txt");
-        if (gt_.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+        if (gt_.empty())
+            GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
     }
     std::filesystem::path gt_;
     test::TempDir dir_;
@@ -29,11 +30,12 @@ TEST_F(CliEval, AteOfATransformedCopyReportsTheSim3) {
     s.scale = 0.125;
     s.rotation = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -1, 0.5).normalized()).toRotationMatrix();
     s.translation = Eigen::Vector3d(10, -3, 2);
-    for (auto& p : est) p.camera_to_world = s.apply(p.camera_to_world);
+    for (auto& p : est)
+        p.camera_to_world = s.apply(p.camera_to_world);
     io::write_tum(dir_.file("est.txt"), est);
 
-    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("est.txt") +
-                                     " --plot " + dir_.file("top.png"));
+    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " +
+                                     dir_.file("est.txt") + " --plot " + dir_.file("top.png"));
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const auto j = nlohmann::json::parse(test::last_line(r.out));
     EXPECT_LT(j.at("rmse").get<double>(), 1e-6);
@@ -41,7 +43,8 @@ TEST_F(CliEval, AteOfATransformedCopyReportsTheSim3) {
     EXPECT_EQ(j.at("matched").get<int>(), 160);
     EXPECT_EQ(j.at("gt").get<int>(), 160);
     EXPECT_EQ(j.at("est").get<int>(), 160);
-    for (const char* key : {"mean", "median", "max"}) EXPECT_TRUE(j.contains(key)) << key;
+    for (const char* key : {"mean", "median", "max"})
+        EXPECT_TRUE(j.contains(key)) << key;
     const cv::Mat png = cv::imread(dir_.file("top.png"));
     EXPECT_EQ(png.cols, 800);
     EXPECT_EQ(png.rows, 800);
@@ -66,7 +69,8 @@ TEST_F(CliEval, RpeAgainstItselfIsZero) {
 }
 
 TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
-    const auto r = test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("none.txt"), true);
+    const auto r =
+        test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("none.txt"), true);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("none.txt"), std::string::npos) << r.out;
 }

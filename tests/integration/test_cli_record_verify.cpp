@@ -15,24 +15,26 @@ namespace {
 const std::string kExe = BLINDNAV_EXE;
 
 class CliRecordVerify : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         dir_ = new test::TempDir();
-        std::ofstream(dir_->file("route.json")) << R"({"name": "short", "route": [[0,0],[0,5],[-2,6.5]], "seed": 4})";
-        const auto sim = test::run_command(kExe + " sim --scene " + dir_->file("route.json") + " --out " + dir_->file("walk"), true);
+        std::ofstream(dir_->file("route.json"))
+            << R"({"name": "short", "route": [[0,0],[0,5],[-2,6.5]], "seed": 4})";
+        const auto sim = test::run_command(
+            kExe + " sim --scene " + dir_->file("route.json") + " --out " + dir_->file("walk"), true);
         ASSERT_EQ(sim.exit_code, 0) << sim.out;
-        record_ = new test::CommandResult(test::run_command(kExe + " record --camera " + dir_->file("walk/record/camera.yaml") +
-                                                            " --images " + dir_->file("walk/record") + " --map-out " +
-                                                            dir_->file("route.map") + " --sequential",
-                                                            true));
+        record_ = new test::CommandResult(test::run_command(
+            kExe + " record --camera " + dir_->file("walk/record/camera.yaml") + " --images " +
+                dir_->file("walk/record") + " --map-out " + dir_->file("route.map") + " --sequential",
+            true));
     }
     static void TearDownTestSuite() {
         delete record_;
         delete dir_;
     }
     static std::string verify(const std::string& map) {
-        return kExe + " verify --camera " + dir_->file("walk/navigate/camera.yaml") + " --map " + map + " --images " +
-               dir_->file("walk/navigate");
+        return kExe + " verify --camera " + dir_->file("walk/navigate/camera.yaml") + " --map " + map +
+               " --images " + dir_->file("walk/navigate");
     }
     static test::TempDir* dir_;
     static test::CommandResult* record_;
@@ -43,7 +45,8 @@ test::CommandResult* CliRecordVerify::record_ = nullptr;
 TEST_F(CliRecordVerify, RecordWritesAMapAndSaysWhatItDid) {
     ASSERT_EQ(record_->exit_code, 0) << record_->out;
     const auto j = nlohmann::json::parse(test::last_line(record_->out));
-    for (const char* key : {"frames", "tracked", "keyframes", "map_points", "loops", "seconds", "fps", "map_bytes"}) {
+    for (const char* key :
+         {"frames", "tracked", "keyframes", "map_points", "loops", "seconds", "fps", "map_bytes"}) {
         EXPECT_TRUE(j.contains(key)) << key;
     }
     EXPECT_GE(j.at("tracked").get<double>(), 0.95 * j.at("frames").get<double>());
@@ -58,7 +61,9 @@ TEST_F(CliRecordVerify, VerifyLocalizesTheNavigateWalkAndCallsTheMapUsable) {
     const auto j = nlohmann::json::parse(test::last_line(r.out));
     const double frames = j.at("frames").get<double>();
     EXPECT_GE(j.at("localized").get<double>(), 0.95 * frames);
-    EXPECT_EQ(j.at("localized").get<double>() + j.at("low_confidence").get<double>() + j.at("lost").get<double>(), frames);
+    EXPECT_EQ(
+        j.at("localized").get<double>() + j.at("low_confidence").get<double>() + j.at("lost").get<double>(),
+        frames);
     EXPECT_LE(j.at("first_fix_s").get<double>(), 1.0);
     EXPECT_GE(j.at("route_coverage").get<double>(), 0.9);
     EXPECT_TRUE(j.at("usable").get<bool>());
@@ -68,7 +73,8 @@ TEST_F(CliRecordVerify, VerifyLocalizesTheNavigateWalkAndCallsTheMapUsable) {
 TEST_F(CliRecordVerify, ACorruptMapIsRefusedWithAClearError) {
     ASSERT_EQ(record_->exit_code, 0);
     const std::string bad = dir_->file("corrupt.map");
-    std::filesystem::copy_file(dir_->file("route.map"), bad, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(dir_->file("route.map"), bad,
+                               std::filesystem::copy_options::overwrite_existing);
     {
         std::fstream f(bad, std::ios::in | std::ios::out | std::ios::binary);
         f.seekp(1000);
@@ -91,17 +97,18 @@ TEST_F(CliRecordVerify, ARecordingThatNeverInitializesKeepsTheOldMap) {
         std::filesystem::copy_file(dir_->path() / "walk/record/rgb" / name, dir_->path() / "two" / name);
     }
     const std::string before = test::read_file(dir_->file("route.map"));
-    const auto r = test::run_command(kExe + " record --camera " + dir_->file("walk/record/camera.yaml") + " --images " +
-                                         dir_->file("two") + " --fps 30 --map-out " + dir_->file("route.map"),
-                                     true);
+    const auto r =
+        test::run_command(kExe + " record --camera " + dir_->file("walk/record/camera.yaml") + " --images " +
+                              dir_->file("two") + " --fps 30 --map-out " + dir_->file("route.map"),
+                          true);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("never initialized"), std::string::npos) << r.out;
     EXPECT_EQ(test::read_file(dir_->file("route.map")), before);
 }
 
 TEST_F(CliRecordVerify, AMissingCameraFileIsNamed) {
-    const auto r = test::run_command(kExe + " verify --camera /nonexistent/cam.yaml --map " + dir_->file("route.map") +
-                                         " --images " + dir_->file("walk/navigate"),
+    const auto r = test::run_command(kExe + " verify --camera /nonexistent/cam.yaml --map " +
+                                         dir_->file("route.map") + " --images " + dir_->file("walk/navigate"),
                                      true);
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.out.find("/nonexistent/cam.yaml"), std::string::npos) << r.out;

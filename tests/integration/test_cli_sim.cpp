@@ -17,16 +17,18 @@ namespace {
 const std::string kExe = BLINDNAV_EXE;
 
 class CliSim : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
-        std::ofstream(dir_.file("short.json")) << R"({"name": "short", "route": [[0,0],[0,4],[-1.5,5.5]], "seed": 5,
+        std::ofstream(dir_.file("short.json"))
+            << R"({"name": "short", "route": [[0,0],[0,4],[-1.5,5.5]], "seed": 5,
             "walker": {"excursions": [{"start_m": 2.0, "duration_s": 2.0, "offset_m": 0.85}]}})";
     }
     test::TempDir dir_;
 };
 
 TEST_F(CliSim, WritesATumFolderPerPassThatOurReadersTake) {
-    const auto r = test::run_command(kExe + " sim --scene " + dir_.file("short.json") + " --out " + dir_.file("a"), true);
+    const auto r = test::run_command(
+        kExe + " sim --scene " + dir_.file("short.json") + " --out " + dir_.file("a"), true);
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const auto summary = nlohmann::json::parse(test::last_line(r.out));
     EXPECT_GT(summary.at("fps").get<double>(), 0);
@@ -52,7 +54,8 @@ TEST_F(CliSim, WritesATumFolderPerPassThatOurReadersTake) {
         if (std::string(pass) == "navigate") {
             EXPECT_EQ(scene.at("excursions").size(), 1u);
             int off = 0;
-            for (const auto& f : scene.at("frames")) off += f.at("off_route").get<bool>();
+            for (const auto& f : scene.at("frames"))
+                off += f.at("off_route").get<bool>();
             EXPECT_GT(off, 10);
         }
     }
@@ -60,19 +63,23 @@ TEST_F(CliSim, WritesATumFolderPerPassThatOurReadersTake) {
 
 TEST_F(CliSim, SameSeedSameBytes) {
     for (const char* out : {"a", "b"}) {
-        const auto r = test::run_command(kExe + " sim --scene " + dir_.file("short.json") + " --pass navigate --out " +
-                                         dir_.file(out), true);
+        const auto r = test::run_command(
+            kExe + " sim --scene " + dir_.file("short.json") + " --pass navigate --out " + dir_.file(out),
+            true);
         ASSERT_EQ(r.exit_code, 0) << r.out;
     }
     for (const char* f : {"navigate/rgb/000000.png", "navigate/rgb/000050.png", "navigate/groundtruth.txt",
                           "navigate/scene.json", "navigate/camera.yaml", "navigate/rgb.txt"}) {
-        EXPECT_EQ(test::read_file(dir_.file(std::string("a/") + f)), test::read_file(dir_.file(std::string("b/") + f))) << f;
+        EXPECT_EQ(test::read_file(dir_.file(std::string("a/") + f)),
+                  test::read_file(dir_.file(std::string("b/") + f)))
+            << f;
     }
 }
 
 TEST_F(CliSim, BadSceneIsAClearError) {
     std::ofstream(dir_.file("bad.json")) << R"({"route": [[0,0]]})";
-    const auto r = test::run_command(kExe + " sim --scene " + dir_.file("bad.json") + " --out " + dir_.file("c"), true);
+    const auto r =
+        test::run_command(kExe + " sim --scene " + dir_.file("bad.json") + " --out " + dir_.file("c"), true);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("route"), std::string::npos) << r.out;
 }

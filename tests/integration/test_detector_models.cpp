@@ -31,15 +31,19 @@ std::set<std::string> labels_in(const std::string& model, const std::string& pho
 }
 
 class SharedModel : public ::testing::TestWithParam<std::string> {
-protected:
+  protected:
     void SetUp() override {
         if (test::shared_path("models/" + GetParam()).empty() || test::shared_path("photos").empty()) {
-            GTEST_SKIP() << "../shared/models/" << GetParam() << " or ../shared/photos is absent: detector check skipped";
+            GTEST_SKIP() << "../shared/models/" << GetParam()
+                         << " or ../shared/photos is absent: detector check skipped";
         }
     }
 };
 INSTANTIATE_TEST_SUITE_P(Models, SharedModel, ::testing::Values("yolo-fastest-1.1-xl", "yolox-nano"),
-                         [](const auto& info) { return info.param == "yolox-nano" ? std::string("yolox_nano") : std::string("yolo_fastest"); });
+                         [](const auto& info) {
+                             return info.param == "yolox-nano" ? std::string("yolox_nano")
+                                                               : std::string("yolo_fastest");
+                         });
 
 TEST_P(SharedModel, FindsTheDogBicycleAndCar) {
     const auto labels = labels_in(GetParam(), "dog.jpg");
@@ -63,10 +67,9 @@ TEST_P(SharedModel, ATamperedFileIsRefused) {
         std::filesystem::copy_file(test::shared_path("models/" + GetParam()) / f.name, dir.path() / f.name);
     }
     const std::string names = (dir.path() / entry.files.at("names").name).string();
-    std::filesystem::permissions(names, std::filesystem::perms::owner_write, std::filesystem::perm_options::add);
-    {
-        std::ofstream(names, std::ios::app) << "extra\n";
-    }
+    std::filesystem::permissions(names, std::filesystem::perms::owner_write,
+                                 std::filesystem::perm_options::add);
+    { std::ofstream(names, std::ios::app) << "extra\n"; }
     try {
         Detector d(entry, dir.path().string());
         FAIL() << "a tampered model was accepted";

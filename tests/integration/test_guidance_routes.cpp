@@ -20,13 +20,16 @@ struct RouteCase {
 };
 class GuidanceOnTruth : public ::testing::TestWithParam<RouteCase> {};
 INSTANTIATE_TEST_SUITE_P(Routes, GuidanceOnTruth,
-                         ::testing::Values(RouteCase{"straight"}, RouteCase{"L"}, RouteCase{"U"}, RouteCase{"square"}, RouteCase{"zigzag"}),
+                         ::testing::Values(RouteCase{"straight"}, RouteCase{"L"}, RouteCase{"U"},
+                                           RouteCase{"square"}, RouteCase{"zigzag"}),
                          [](const auto& info) { return std::string(info.param.route); });
 
 bool step_correct(guidance::NextStep s, double truth_deg) {
     using guidance::NextStep;
-    if (std::abs(truth_deg) <= 10) return s == NextStep::straight;
-    if (std::abs(truth_deg) >= 150) return s == NextStep::turn_around || s == (truth_deg > 0 ? NextStep::right : NextStep::left);
+    if (std::abs(truth_deg) <= 10)
+        return s == NextStep::straight;
+    if (std::abs(truth_deg) >= 150)
+        return s == NextStep::turn_around || s == (truth_deg > 0 ? NextStep::right : NextStep::left);
     return s == (truth_deg > 0 ? NextStep::right : NextStep::left);
 }
 
@@ -39,7 +42,8 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
     // The route: record-pass camera centres about every 6th frame, as keyframes would be.
     std::vector<Eigen::Vector2d> centres;
     const auto& rec = sim.samples(sim::Pass::record);
-    for (std::size_t i = 0; i < rec.size(); i += 6) centres.push_back(geometry::to_ground(rec[i].camera_to_world.translation()));
+    for (std::size_t i = 0; i < rec.size(); i += 6)
+        centres.push_back(geometry::to_ground(rec[i].camera_to_world.translation()));
     centres.push_back(geometry::to_ground(rec.back().camera_to_world.translation()));
     guidance::Guide guide(guidance::Route(centres), guidance::GroundFrame::world_y_up());
     guidance::GuideOptions paper_options;
@@ -57,20 +61,24 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
     for (std::size_t i = 0; i < nav.size(); ++i) {
         const sim::FrameLabel label = sim.label(nav[i].camera_to_world, hint, nullptr);
         hint = label.route_s;
-        if (i > 0) walked += (nav[i].camera_to_world.translation() - nav[i - 1].camera_to_world.translation()).norm();
+        if (i > 0)
+            walked +=
+                (nav[i].camera_to_world.translation() - nav[i - 1].camera_to_world.translation()).norm();
         const guidance::Guidance g = guide.update(nav[i].camera_to_world, guidance::PoseQuality::trusted);
         ASSERT_TRUE(g.valid);
         lateral_errors.push_back(std::abs(g.lateral_m - label.lateral_m));
         const auto cue = cues.update(nav[i].t, guidance::PoseQuality::trusted, g, std::nullopt);
         // Next step, where the truth is clear and the walk is not at its very end.
-        if (label.route_s < sim.recorded_path().length() - 2.0 && (std::abs(label.angle_to_route_deg) <= 10 || std::abs(label.angle_to_route_deg) >= 35)) {
+        if (label.route_s < sim.recorded_path().length() - 2.0 &&
+            (std::abs(label.angle_to_route_deg) <= 10 || std::abs(label.angle_to_route_deg) >= 35)) {
             ++clear;
             correct += step_correct(g.next_step, label.angle_to_route_deg);
             paper_correct += step_correct(g.paper_step, label.angle_to_route_deg);
         }
         // Off-route: each true excursion beyond 0.60 m announced (a cue) within 0.5 s. A cue a moment
         // before the truth crosses 0.60 m (our route is a few cm off the labels') counts for it.
-        if (cue && cue->kind == guidance::CueKind::off_route) last_off_cue = nav[i].t;
+        if (cue && cue->kind == guidance::CueKind::off_route)
+            last_off_cue = nav[i].t;
         if (label.off_route && !truth_off) {
             ++excursions;
             truth_off_since = nav[i].t;
@@ -78,22 +86,29 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
             announced_in_time += this_excursion_announced;
         }
         truth_off = label.off_route;
-        if (cue && cue->kind == guidance::CueKind::off_route && truth_off_since >= 0 && !this_excursion_announced) {
+        if (cue && cue->kind == guidance::CueKind::off_route && truth_off_since >= 0 &&
+            !this_excursion_announced) {
             this_excursion_announced = true;
-            if (nav[i].t - truth_off_since <= 0.5) ++announced_in_time;
+            if (nav[i].t - truth_off_since <= 0.5)
+                ++announced_in_time;
         }
         // False alert: an alert episode during which the truth never went beyond 0.60 m.
-        if (g.off_route && !alert_on) alert_justified = false;
-        if (g.off_route && label.lateral_m > 0.60) alert_justified = true;
-        if (!g.off_route && alert_on && !alert_justified) ++false_alerts;
+        if (g.off_route && !alert_on)
+            alert_justified = false;
+        if (g.off_route && label.lateral_m > 0.60)
+            alert_justified = true;
+        if (!g.off_route && alert_on && !alert_justified)
+            ++false_alerts;
         alert_on = g.off_route;
     }
     std::sort(lateral_errors.begin(), lateral_errors.end());
-    const double step_rate = static_cast<double>(correct) / clear, paper_rate = static_cast<double>(paper_correct) / clear;
-    std::cerr << GetParam().route << ": next step " << 100 * step_rate << " % (paper rule " << 100 * paper_rate << " %) of " << clear
-              << " clear frames; lateral error median " << lateral_errors[lateral_errors.size() / 2] * 100 << " cm; "
-              << announced_in_time << "/" << excursions << " excursions announced within 0.5 s; " << false_alerts
-              << " false alerts in " << walked << " m\n";
+    const double step_rate = static_cast<double>(correct) / clear,
+                 paper_rate = static_cast<double>(paper_correct) / clear;
+    std::cerr << GetParam().route << ": next step " << 100 * step_rate << " % (paper rule "
+              << 100 * paper_rate << " %) of " << clear << " clear frames; lateral error median "
+              << lateral_errors[lateral_errors.size() / 2] * 100 << " cm; " << announced_in_time << "/"
+              << excursions << " excursions announced within 0.5 s; " << false_alerts << " false alerts in "
+              << walked << " m\n";
     EXPECT_GE(step_rate, 0.98);
     EXPECT_LE(lateral_errors[lateral_errors.size() / 2], 0.10);
     EXPECT_GT(excursions, 0);
@@ -136,7 +151,8 @@ TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
     const auto g = guide.update(pose, guidance::PoseQuality::trusted);
     guidance::CuePolicy cues;
     // Off route and an obstacle at once: the obstacle is said, the off-route cue is not queued.
-    const auto first = cues.update(0.0, guidance::PoseQuality::trusted, g, guidance::ObstacleWarning{"person", 1.2});
+    const auto first =
+        cues.update(0.0, guidance::PoseQuality::trusted, g, guidance::ObstacleWarning{"person", 1.2});
     ASSERT_TRUE(first.has_value());
     EXPECT_EQ(first->kind, guidance::CueKind::obstacle);
     // While the obstacle warning plays, the less urgent off-route cue does not cut it off.
@@ -175,7 +191,8 @@ TEST(ObstacleDistance, FromTheBoxFootOnTheFloor) {
         spec.seed = 3;
         sim::Simulation sim(spec, {}, sim::PhotoLibrary{});
         std::vector<Eigen::Vector2d> centres;
-        for (const auto& s : sim.samples(sim::Pass::record)) centres.push_back(geometry::to_ground(s.camera_to_world.translation()));
+        for (const auto& s : sim.samples(sim::Pass::record))
+            centres.push_back(geometry::to_ground(s.camera_to_world.translation()));
         const guidance::Route r(centres);
         const auto frame = guidance::GroundFrame::world_y_up();
         const camera::PinholeCamera cam = sim.camera().pinhole();
@@ -185,10 +202,13 @@ TEST(ObstacleDistance, FromTheBoxFootOnTheFloor) {
             const sim::RenderedFrame f = sim.frame(sim::Pass::navigate, i);
             for (const auto& o : f.label.obstacles) {
                 const cv::Rect& b = o.box;
-                const bool whole = b.x > 1 && b.y > 1 && b.x + b.width < cam.width() - 1 && b.y + b.height < cam.height() - 3;
-                if (!whole || o.distance_m < 1.0 || o.distance_m > 4.0 || o.visible_pixels < 1500) continue;
-                const auto e = guidance::estimate_obstacle(frame, cam, f.camera_to_world, {double(b.x), double(b.y), double(b.width), double(b.height)}, r,
-                                                           f.label.route_s);
+                const bool whole = b.x > 1 && b.y > 1 && b.x + b.width < cam.width() - 1 &&
+                                   b.y + b.height < cam.height() - 3;
+                if (!whole || o.distance_m < 1.0 || o.distance_m > 4.0 || o.visible_pixels < 1500)
+                    continue;
+                const auto e = guidance::estimate_obstacle(
+                    frame, cam, f.camera_to_world,
+                    {double(b.x), double(b.y), double(b.width), double(b.height)}, r, f.label.route_s);
                 ASSERT_TRUE(e.has_value());
                 ++checked;
                 const double rel = std::abs(e->distance_m - o.distance_m) / o.distance_m;
@@ -201,8 +221,9 @@ TEST(ObstacleDistance, FromTheBoxFootOnTheFloor) {
                 }
             }
         }
-        std::cerr << route << ": " << within << "/" << checked << " obstacle distances within 15 % (worst " << 100 * worst << " %), "
-                  << said_on_path << "/" << on_route_ahead << " on-route boards said on the path\n";
+        std::cerr << route << ": " << within << "/" << checked << " obstacle distances within 15 % (worst "
+                  << 100 * worst << " %), " << said_on_path << "/" << on_route_ahead
+                  << " on-route boards said on the path\n";
         ASSERT_GT(checked, 0) << route;
         EXPECT_EQ(within, checked) << route;
         EXPECT_EQ(said_on_path, on_route_ahead) << route;

@@ -37,7 +37,7 @@ cv::Mat grey_of(const cv::Mat& bgr) {
 
 // One recorded map shared by the tests (recording takes a while).
 class Localize : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         photos_ = new sim::PhotoLibrary(sim::load_photos(test::shared_path("photos").string()));
         sim_ = new sim::Simulation(scene("straight", 3), {}, *photos_);
@@ -51,13 +51,14 @@ protected:
             gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
         }
         rec.finish();
-        for (const auto& [stamp, pose] : rec.trajectory()) est.push_back({stamp.seconds(), pose});
+        for (const auto& [stamp, pose] : rec.trajectory())
+            est.push_back({stamp.seconds(), pose});
         // The record pass's own alignment maps map coordinates to the ground truth.
         map_to_world_ = new Sim3(eval::absolute_trajectory_error(gt, est, {}).alignment);
         rec.map().drop_unmatched_features();
         const place::Vocabulary vocabulary = place::train_vocabulary(rec.map());
-        bytes_ = new std::vector<std::uint8_t>(
-            mapfile::encode(*settings_, rec.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}}));
+        bytes_ = new std::vector<std::uint8_t>(mapfile::encode(
+            *settings_, rec.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}}));
     }
     static void TearDownTestSuite() {
         delete bytes_;
@@ -74,7 +75,8 @@ protected:
     };
     static Loaded load() {
         Loaded l{mapfile::decode(bytes_->data(), bytes_->size(), "mem"), nullptr};
-        place::Vocabulary v = place::Vocabulary::deserialize(l.route.extra_sections.at(mapfile::tag(place::kVocabularySection)), "mem");
+        place::Vocabulary v = place::Vocabulary::deserialize(
+            l.route.extra_sections.at(mapfile::tag(place::kVocabularySection)), "mem");
         l.localizer = std::make_unique<slam::Localizer>(l.route.settings, *l.route.map, std::move(v));
         return l;
     }
@@ -98,7 +100,8 @@ double percentile(std::vector<double> v, double q) {
 
 TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
     Loaded l = load();
-    const std::vector<std::uint8_t> before = mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections);
+    const std::vector<std::uint8_t> before =
+        mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections);
     std::size_t frames = 0, localized = 0;
     double first_fix = -1;
     std::vector<double> errors;
@@ -106,20 +109,25 @@ TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
         const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
         const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
         ++frames;
-        if (r.state != slam::LocalizationState::localized) continue;
+        if (r.state != slam::LocalizationState::localized)
+            continue;
         ++localized;
-        if (first_fix < 0) first_fix = f.t - sim_->samples(sim::Pass::navigate).front().t;
-        const Eigen::Vector3d estimate = map_to_world_->apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
+        if (first_fix < 0)
+            first_fix = f.t - sim_->samples(sim::Pass::navigate).front().t;
+        const Eigen::Vector3d estimate =
+            map_to_world_->apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
         errors.push_back((estimate - f.camera_to_world.translation()).norm());
     }
     ASSERT_FALSE(errors.empty());
-    std::cerr << "navigate: " << localized << "/" << frames << " localized, first fix " << first_fix << " s, error median "
-              << percentile(errors, 0.5) * 100 << " cm, p95 " << percentile(errors, 0.95) * 100 << " cm\n";
+    std::cerr << "navigate: " << localized << "/" << frames << " localized, first fix " << first_fix
+              << " s, error median " << percentile(errors, 0.5) * 100 << " cm, p95 "
+              << percentile(errors, 0.95) * 100 << " cm\n";
     EXPECT_GE(static_cast<double>(localized), 0.98 * static_cast<double>(frames));
     EXPECT_LE(first_fix, 1.0);
     EXPECT_LE(percentile(errors, 0.5), 0.03);
     EXPECT_LE(percentile(errors, 0.95), 0.10);
-    EXPECT_EQ(mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections), before) << "localization changed the map";
+    EXPECT_EQ(mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections), before)
+        << "localization changed the map";
 }
 
 // The floor under the route fixes "up" and, with the eye height, the scale (the automatic way):
@@ -129,7 +137,8 @@ TEST_F(Localize, TheFloorAndTheEyeHeightGiveTheMetricScale) {
     std::string why;
     const auto frame = guidance::ground_frame_from_eye_height(*l.route.map, 1.6, &why);
     ASSERT_TRUE(frame.has_value()) << why;
-    std::cerr << "scale: " << frame->metres_per_unit() << " m/unit from the floor, " << map_to_world_->scale << " from ground truth\n";
+    std::cerr << "scale: " << frame->metres_per_unit() << " m/unit from the floor, " << map_to_world_->scale
+              << " from ground truth\n";
     EXPECT_NEAR(frame->metres_per_unit() / map_to_world_->scale, 1.0, 0.02);
     // "Up" agrees with the world's y axis.
     const Eigen::Vector3d up_world = map_to_world_->rotation * frame->up();
@@ -143,7 +152,8 @@ TEST_F(Localize, GuidanceOnThePipelineMatchesTheLabels) {
     const auto frame = guidance::ground_frame_from_eye_height(*l.route.map, 1.6);
     ASSERT_TRUE(frame.has_value());
     std::vector<Eigen::Vector2d> ground;
-    for (data::KeyframeId id : l.route.map->keyframes_in_order()) ground.push_back(frame->to_ground(l.route.map->keyframe(id)->centre()));
+    for (data::KeyframeId id : l.route.map->keyframes_in_order())
+        ground.push_back(frame->to_ground(l.route.map->keyframe(id)->centre()));
     guidance::Guide guide(guidance::Route(ground), *frame);
     int clear = 0, correct = 0, off_agree = 0, guided = 0;
     std::vector<double> lateral_errors;
@@ -153,22 +163,28 @@ TEST_F(Localize, GuidanceOnThePipelineMatchesTheLabels) {
         const sim::FrameLabel label = sim_->label(f.camera_to_world, hint, nullptr);
         hint = label.route_s;
         const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
-        const auto q = r.state == slam::LocalizationState::localized ? guidance::PoseQuality::trusted : guidance::PoseQuality::low_confidence;
+        const auto q = r.state == slam::LocalizationState::localized ? guidance::PoseQuality::trusted
+                                                                     : guidance::PoseQuality::low_confidence;
         const guidance::Guidance g = guide.update(r.world_to_camera.inverse(), q);
-        if (!g.valid) continue;
+        if (!g.valid)
+            continue;
         ++guided;
         lateral_errors.push_back(std::abs(g.lateral_m - label.lateral_m));
         off_agree += g.off_route == label.off_route;
         const double a = label.angle_to_route_deg;
-        if (label.route_s < sim_->recorded_path().length() - 2.0 && (std::abs(a) <= 10 || std::abs(a) >= 35)) {
+        if (label.route_s < sim_->recorded_path().length() - 2.0 &&
+            (std::abs(a) <= 10 || std::abs(a) >= 35)) {
             ++clear;
-            const auto want = std::abs(a) <= 10 ? guidance::NextStep::straight : (a > 0 ? guidance::NextStep::right : guidance::NextStep::left);
+            const auto want = std::abs(a) <= 10
+                                  ? guidance::NextStep::straight
+                                  : (a > 0 ? guidance::NextStep::right : guidance::NextStep::left);
             correct += g.next_step == want;
         }
     }
     std::sort(lateral_errors.begin(), lateral_errors.end());
-    std::cerr << "pipeline guidance: next step " << 100.0 * correct / clear << " % of " << clear << " clear frames, lateral error median "
-              << 100 * lateral_errors[lateral_errors.size() / 2] << " cm, off-route state agrees on " << 100.0 * off_agree / guided << " %\n";
+    std::cerr << "pipeline guidance: next step " << 100.0 * correct / clear << " % of " << clear
+              << " clear frames, lateral error median " << 100 * lateral_errors[lateral_errors.size() / 2]
+              << " cm, off-route state agrees on " << 100.0 * off_agree / guided << " %\n";
     EXPECT_GE(static_cast<double>(correct) / clear, 0.98);
     EXPECT_LE(lateral_errors[lateral_errors.size() / 2], 0.10);
     EXPECT_GE(static_cast<double>(off_agree) / guided, 0.95);
@@ -182,12 +198,14 @@ TEST_F(Localize, ABlackoutIsReportedAtOnceAndRecoveredFrom) {
     for (std::size_t i = 0; i < 200; ++i) {
         const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
         const bool dark = i >= blackout_start && i < blackout_end;
-        const slam::LocalizationResult r = l.localizer->process(dark ? black : grey_of(f.bgr), Timestamp::from_seconds(f.t));
+        const slam::LocalizationResult r =
+            l.localizer->process(dark ? black : grey_of(f.bgr), Timestamp::from_seconds(f.t));
         if (dark) {
             EXPECT_EQ(r.state, slam::LocalizationState::lost) << "frame " << i;
             EXPECT_NE(r.reason.find("dark"), std::string::npos) << r.reason;
         }
-        if (i >= blackout_end && recovered_at < 0 && r.state == slam::LocalizationState::localized) recovered_at = static_cast<long>(i);
+        if (i >= blackout_end && recovered_at < 0 && r.state == slam::LocalizationState::localized)
+            recovered_at = static_cast<long>(i);
     }
     ASSERT_GE(recovered_at, 0) << "never localized again after the blackout";
     EXPECT_LE(static_cast<double>(recovered_at - static_cast<long>(blackout_end)) / 30.0, 0.5);
@@ -200,8 +218,10 @@ TEST_F(Localize, APlaceThatIsNotInTheMapIsNeverReportedLocalized) {
     for (std::size_t i = 0; i < elsewhere.frame_count(sim::Pass::record); i += 2) {
         const sim::RenderedFrame f = elsewhere.frame(sim::Pass::record, i);
         const slam::LocalizationResult r = l.localizer->process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
-        if (r.state == slam::LocalizationState::localized) ++localized;
-        if (r.state == slam::LocalizationState::lost) ++lost;
+        if (r.state == slam::LocalizationState::localized)
+            ++localized;
+        if (r.state == slam::LocalizationState::lost)
+            ++lost;
     }
     EXPECT_EQ(localized, 0u);
     EXPECT_GT(lost, 0u);

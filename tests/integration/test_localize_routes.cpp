@@ -25,8 +25,9 @@ INSTANTIATE_TEST_SUITE_P(Routes, LocalizeRoute,
                          // ground-truth frame, so the map's own distortion counts: U (map ATE ~4 cm) and the
                          // square loop (no loop closing yet, map ATE 5-9 cm) miss them (measured 4.1/8.6 and
                          // 6.4/17.5 cm) and are held where they are until the record-mode map improves.
-                         ::testing::Values(RouteCase{"straight", 0.03, 0.10}, RouteCase{"L", 0.03, 0.10}, RouteCase{"U", 0.06, 0.15},
-                                           RouteCase{"square", 0.10, 0.25}, RouteCase{"zigzag", 0.03, 0.10}),
+                         ::testing::Values(RouteCase{"straight", 0.03, 0.10}, RouteCase{"L", 0.03, 0.10},
+                                           RouteCase{"U", 0.06, 0.15}, RouteCase{"square", 0.10, 0.25},
+                                           RouteCase{"zigzag", 0.03, 0.10}),
                          [](const auto& info) { return std::string(info.param.route); });
 
 cv::Mat grey_of(const cv::Mat& bgr) {
@@ -51,7 +52,8 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
         gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
     }
     rec.finish();
-    for (const auto& [stamp, pose] : rec.trajectory()) est.push_back({stamp.seconds(), pose});
+    for (const auto& [stamp, pose] : rec.trajectory())
+        est.push_back({stamp.seconds(), pose});
     const Sim3 map_to_world = eval::absolute_trajectory_error(gt, est, {}).alignment;
     rec.map().drop_unmatched_features();
     slam::Localizer localizer(settings, rec.map(), place::train_vocabulary(rec.map()));
@@ -65,19 +67,24 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
         const slam::LocalizationResult r = localizer.process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
         ++frames;
         ms.push_back(r.ms);
-        if (r.state != slam::LocalizationState::localized) continue;
+        if (r.state != slam::LocalizationState::localized)
+            continue;
         ++localized;
-        if (first_fix < 0) first_fix = f.t - sim.samples(sim::Pass::navigate).front().t;
-        const Eigen::Vector3d p = map_to_world.apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
+        if (first_fix < 0)
+            first_fix = f.t - sim.samples(sim::Pass::navigate).front().t;
+        const Eigen::Vector3d p =
+            map_to_world.apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
         errors.push_back((p - f.camera_to_world.translation()).norm());
         wrongly_trusted += errors.back() > 0.5;  // "localized" half a metre off would guide wrongly
     }
     ASSERT_FALSE(errors.empty());
     std::sort(errors.begin(), errors.end());
     std::sort(ms.begin(), ms.end());
-    const double median = errors[errors.size() / 2], p95 = errors[static_cast<std::size_t>(0.95 * static_cast<double>(errors.size() - 1))];
-    std::cerr << GetParam().route << ": " << localized << "/" << frames << " localized, first fix " << first_fix << " s, error median "
-              << median * 100 << " cm, p95 " << p95 * 100 << " cm, " << ms[ms.size() / 2] << " ms/frame median\n";
+    const double median = errors[errors.size() / 2],
+                 p95 = errors[static_cast<std::size_t>(0.95 * static_cast<double>(errors.size() - 1))];
+    std::cerr << GetParam().route << ": " << localized << "/" << frames << " localized, first fix "
+              << first_fix << " s, error median " << median * 100 << " cm, p95 " << p95 * 100 << " cm, "
+              << ms[ms.size() / 2] << " ms/frame median\n";
     EXPECT_GE(static_cast<double>(localized), 0.98 * static_cast<double>(frames));
     EXPECT_LE(first_fix, 1.0);
     EXPECT_LE(median, GetParam().max_median_m);

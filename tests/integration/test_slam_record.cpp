@@ -19,7 +19,8 @@ namespace {
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
     io::Trajectory t;
-    for (const auto& [stamp, pose] : poses) t.push_back({stamp.seconds(), pose});
+    for (const auto& [stamp, pose] : poses)
+        t.push_back({stamp.seconds(), pose});
     return t;
 }
 
@@ -44,11 +45,14 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     r.frames = rec.frames().size();
     for (const auto& f : rec.frames()) {
         const bool ok = f.state == slam::TrackingState::ok;
-        if (ok && r.first_ok < 0) r.first_ok = static_cast<long>(f.index);
-        if (ok) ++r.tracked;
+        if (ok && r.first_ok < 0)
+            r.first_ok = static_cast<long>(f.index);
+        if (ok)
+            ++r.tracked;
         if (r.first_ok >= 0) {
             ++r.frames_after_init;
-            if (ok) ++r.tracked_after_init;
+            if (ok)
+                ++r.tracked_after_init;
         }
     }
     const auto ate = eval::absolute_trajectory_error(gt, to_trajectory(rec.trajectory()), {});
@@ -57,13 +61,15 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     return r;
 }
 
-RecordRun record_route(const std::string& route, bool sequential, std::unique_ptr<slam::Recorder>* keep = nullptr) {
+RecordRun record_route(const std::string& route, bool sequential,
+                       std::unique_ptr<slam::Recorder>* keep = nullptr) {
     sim::SceneSpec spec;
     spec.name = route;
     spec.route = sim::named_route(route);
     spec.seed = 3;
     sim::Simulation simulation(spec, {}, sim::load_photos(test::shared_path("photos").string()));
-    auto rec = std::make_unique<slam::Recorder>(settings_for(simulation), slam::RecorderOptions{.sequential = sequential});
+    auto rec = std::make_unique<slam::Recorder>(settings_for(simulation),
+                                                slam::RecorderOptions{.sequential = sequential});
     io::Trajectory gt;
     cv::Mat grey;
     for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i) {
@@ -75,7 +81,8 @@ RecordRun record_route(const std::string& route, bool sequential, std::unique_pt
     rec->finish();
     RecordRun r = summarize(*rec, gt);
     r.length_m = simulation.recorded_path().length();
-    if (keep != nullptr) *keep = std::move(rec);
+    if (keep != nullptr)
+        *keep = std::move(rec);
     return r;
 }
 
@@ -89,16 +96,17 @@ class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 // U (0.25-0.85 % depending on the scene) and the square loop (0.23-0.6 %: no loop closing yet) do
 // not, and are held at 1 % here so that they cannot get worse unnoticed.
 INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
-                         ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015}, RouteBar{"zigzag", 0.0015},
-                                           RouteBar{"U", 0.01}, RouteBar{"square", 0.01}),
+                         ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015},
+                                           RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.01},
+                                           RouteBar{"square", 0.01}),
                          [](const auto& info) { return std::string(info.param.route); });
 
 TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
     std::unique_ptr<slam::Recorder> rec;
     const RecordRun r = record_route(GetParam().route, true, &rec);
-    std::cerr << GetParam().route << ": " << r.tracked << "/" << r.frames << " tracked, first ok at frame " << r.first_ok
-              << ", ATE " << r.ate_rmse * 1000 << " mm = " << 100 * r.ate_rmse / r.length_m << " % of " << r.length_m << " m, "
-              << r.keyframes << " keyframes\n";
+    std::cerr << GetParam().route << ": " << r.tracked << "/" << r.frames << " tracked, first ok at frame "
+              << r.first_ok << ", ATE " << r.ate_rmse * 1000 << " mm = " << 100 * r.ate_rmse / r.length_m
+              << " % of " << r.length_m << " m, " << r.keyframes << " keyframes\n";
     ASSERT_GE(r.first_ok, 0);
     EXPECT_LE(r.first_ok, 30) << "initialized later than 1 s into the walk";
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
@@ -118,7 +126,8 @@ TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
 
 TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
     const RecordRun r = record_route("L", false);
-    std::cerr << "L threaded: " << r.tracked << "/" << r.frames << " tracked, ATE " << r.ate_rmse * 1000 << " mm\n";
+    std::cerr << "L threaded: " << r.tracked << "/" << r.frames << " tracked, ATE " << r.ate_rmse * 1000
+              << " mm\n";
     ASSERT_GE(r.first_ok, 0);
     EXPECT_LE(r.first_ok, 30);
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
@@ -127,11 +136,13 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
 
 TEST(SlamRecord, Kitti07First160) {
     const auto dir = test::shared_path("data/kitti07_first160");
-    if (dir.empty()) GTEST_SKIP() << "../shared/data/kitti07_first160 is absent: real-sequence check skipped";
+    if (dir.empty())
+        GTEST_SKIP() << "../shared/data/kitti07_first160 is absent: real-sequence check skipped";
     const camera::CameraSettings cs = camera::load_camera_settings((dir / "camera.yaml").string());
     slam::Recorder rec(cs, {.sequential = true});
     auto seq = io::open_image_sequence(dir.string());
-    while (auto img = seq->next()) rec.process(img->grey, Timestamp::from_seconds(img->t));
+    while (auto img = seq->next())
+        rec.process(img->grey, Timestamp::from_seconds(img->t));
     rec.finish();
     const RecordRun r = summarize(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
     std::cerr << "KITTI 07: " << r.tracked << "/" << r.frames << " tracked, ATE " << r.ate_rmse << " m\n";
@@ -168,7 +179,8 @@ TEST(SlamRecordHardInputs, AFrozenCameraWaitsInsteadOfInitializing) {
     cv::cvtColor(simulation.frame(sim::Pass::record, 10).bgr, grey, cv::COLOR_BGR2GRAY);
     slam::Recorder rec(plain_settings(), {.sequential = true});
     for (int i = 0; i < 30; ++i) {
-        EXPECT_EQ(rec.process(grey, Timestamp::from_seconds(i / 30.0)).state, slam::TrackingState::initializing);
+        EXPECT_EQ(rec.process(grey, Timestamp::from_seconds(i / 30.0)).state,
+                  slam::TrackingState::initializing);
     }
     rec.finish();
     EXPECT_EQ(rec.map().keyframe_count(), 0u);
@@ -187,11 +199,13 @@ TEST(SlamRecordHardInputs, BlackoutMidWalkIsLostThenRecovers) {
         cv::cvtColor(simulation.frame(sim::Pass::record, i).bgr, grey, cv::COLOR_BGR2GRAY);
         const bool blackout = i >= 80 && i < 95;
         const auto& f = rec.process(blackout ? black : grey, Timestamp::from_seconds(i / 30.0));
-        if (blackout && f.state == slam::TrackingState::lost) lost_seen = true;
+        if (blackout && f.state == slam::TrackingState::lost)
+            lost_seen = true;
         if (blackout) {
             EXPECT_NE(f.state, slam::TrackingState::ok) << "frame " << i << " is black";
         }
-        if (i >= 95 && f.state == slam::TrackingState::ok) ok_after = true;
+        if (i >= 95 && f.state == slam::TrackingState::ok)
+            ok_after = true;
     }
     rec.finish();
     EXPECT_TRUE(lost_seen);

@@ -1,8 +1,8 @@
 #include "tests/support/test_support.hpp"
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
-#include <sys/wait.h>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -29,7 +29,8 @@ TempDir::~TempDir() {
 
 std::filesystem::path shared_dir() {
     const char* env = std::getenv("BLINDNAV_SHARED");
-    std::filesystem::path p = env != nullptr ? std::filesystem::path(env) : std::filesystem::path(BLINDNAV_SHARED_DIR);
+    std::filesystem::path p =
+        env != nullptr ? std::filesystem::path(env) : std::filesystem::path(BLINDNAV_SHARED_DIR);
     std::error_code ec;
     return std::filesystem::is_directory(p, ec) ? p : std::filesystem::path();
 }
@@ -74,7 +75,8 @@ std::string last_line(const std::string& text) {
         return "";
     }
     const std::size_t start = text.rfind('\n', end);
-    return text.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1) + 1);
+    return text.substr(start == std::string::npos ? 0 : start + 1,
+                       end - (start == std::string::npos ? 0 : start + 1) + 1);
 }
 
 }  // namespace blindnav::test

@@ -21,13 +21,15 @@ std::vector<Eigen::Vector3d> random_points(int n, unsigned seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-20, 20);
     std::vector<Eigen::Vector3d> pts;
-    for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng) * 0.2);
+    for (int i = 0; i < n; ++i)
+        pts.emplace_back(u(rng), u(rng), u(rng) * 0.2);
     return pts;
 }
 
 double cost(const Sim3& s, const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst) {
     double c = 0;
-    for (std::size_t i = 0; i < src.size(); ++i) c += (dst[i] - s.apply(src[i])).squaredNorm();
+    for (std::size_t i = 0; i < src.size(); ++i)
+        c += (dst[i] - s.apply(src[i])).squaredNorm();
     return c;
 }
 
@@ -35,7 +37,8 @@ TEST(Alignment, RecoversAKnownSim3Exactly) {
     const auto target = random_points(100, 1);
     const Sim3 truth = known_sim3();
     std::vector<Eigen::Vector3d> source;
-    for (const auto& p : target) source.push_back(truth.inverse().apply(p));
+    for (const auto& p : target)
+        source.push_back(truth.inverse().apply(p));
     const Sim3 s = align_points(source, target, AlignMode::sim3);
     EXPECT_NEAR(s.scale, truth.scale, 1e-12);
     EXPECT_LT((s.rotation - truth.rotation).norm(), 1e-12);
@@ -48,7 +51,8 @@ TEST(Alignment, Se3KeepsScaleAtOne) {
     Sim3 truth = known_sim3();
     truth.scale = 1.0;
     std::vector<Eigen::Vector3d> source;
-    for (const auto& p : target) source.push_back(truth.inverse().apply(p));
+    for (const auto& p : target)
+        source.push_back(truth.inverse().apply(p));
     const Sim3 s = align_points(source, target, AlignMode::se3);
     EXPECT_DOUBLE_EQ(s.scale, 1.0);
     EXPECT_LT((s.rotation - truth.rotation).norm(), 1e-12);
@@ -62,14 +66,16 @@ TEST(Alignment, ResultIsALeastSquaresMinimum) {
     std::normal_distribution<double> noise(0, 0.3);
     std::vector<Eigen::Vector3d> source;
     for (const auto& p : target) {
-        source.push_back(known_sim3().inverse().apply(p) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+        source.push_back(known_sim3().inverse().apply(p) +
+                         Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
     }
     const Sim3 best = align_points(source, target, AlignMode::sim3);
     const double c0 = cost(best, source, target);
     for (int axis = 0; axis < 3; ++axis) {
         for (double eps : {-1e-3, 1e-3}) {
             Sim3 r = best;
-            r.rotation = Eigen::AngleAxisd(eps, Eigen::Vector3d::Unit(axis)).toRotationMatrix() * best.rotation;
+            r.rotation =
+                Eigen::AngleAxisd(eps, Eigen::Vector3d::Unit(axis)).toRotationMatrix() * best.rotation;
             EXPECT_GE(cost(r, source, target), c0);
             Sim3 t = best;
             t.translation[axis] += eps;

@@ -11,7 +11,9 @@
 namespace blindnav::camera {
 namespace {
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const std::string& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
 
 const char* kOrbSlam2 = R"(%YAML:1.0
 Camera.fx: 500.5
@@ -113,7 +115,8 @@ TEST(CameraSettings, ReadsOpenCvCalibrationOutput) {
 
 TEST(CameraSettings, ReadsTheSharedKittiFile) {
     const auto path = test::shared_path("data/kitti07_first160/camera.yaml");
-    if (path.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+    if (path.empty())
+        GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
     const CameraSettings s = load_camera_settings(path.string());
     EXPECT_DOUBLE_EQ(s.camera.fx(), 707.0912);
     EXPECT_DOUBLE_EQ(s.camera.cx(), 601.8873);

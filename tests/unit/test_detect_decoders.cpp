@@ -66,7 +66,8 @@ TEST(Decoders, Yolov8ColumnsAreTransposedWithoutObjectness) {
     cv::Mat out(3, sizes, CV_32F, cv::Scalar(0));
     float* base = out.ptr<float>();
     const int i = 3;  // the fourth candidate
-    base[0 * n + i] = 200, base[1 * n + i] = 100, base[2 * n + i] = 50, base[3 * n + i] = 30, base[(4 + 2) * n + i] = 0.7f;
+    base[0 * n + i] = 200, base[1 * n + i] = 100, base[2 * n + i] = 50, base[3 * n + i] = 30,
+                 base[(4 + 2) * n + i] = 0.7f;
     const auto boxes = decode(OutputLayout::yolov8, {out}, {640, 640}, 0.3f);
     ASSERT_EQ(boxes.size(), 1u);
     EXPECT_EQ(boxes[0].class_id, 2);
@@ -76,7 +77,8 @@ TEST(Decoders, Yolov8ColumnsAreTransposedWithoutObjectness) {
 }
 
 TEST(Decoders, NmsIsPerClass) {
-    const std::vector<RawBox> boxes = {{0, 0.9f, {0, 0, 100, 100}}, {0, 0.8f, {5, 5, 100, 100}}, {1, 0.7f, {5, 5, 100, 100}}};
+    const std::vector<RawBox> boxes = {
+        {0, 0.9f, {0, 0, 100, 100}}, {0, 0.8f, {5, 5, 100, 100}}, {1, 0.7f, {5, 5, 100, 100}}};
     const auto kept = non_maximum_suppression(boxes, 0.45f);
     ASSERT_EQ(kept.size(), 2u);
     EXPECT_EQ(kept[0].class_id, 0);
@@ -84,7 +86,9 @@ TEST(Decoders, NmsIsPerClass) {
     EXPECT_EQ(kept[1].class_id, 1);  // overlapping, but another class: kept
 }
 
-TEST(Decoders, UnknownLayoutIsNamed) { EXPECT_THROW(parse_layout("yolov9"), Error); }
+TEST(Decoders, UnknownLayoutIsNamed) {
+    EXPECT_THROW(parse_layout("yolov9"), Error);
+}
 
 }  // namespace
 }  // namespace blindnav::detect

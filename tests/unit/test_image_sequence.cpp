@@ -22,7 +22,9 @@ cv::Mat numbered_image(int i, int type = CV_8UC3) {
     return m;
 }
 
-int decoded_index(const cv::Mat& grey) { return static_cast<int>(std::lround((grey.at<uchar>(10, 10) - 10) / 20.0)); }
+int decoded_index(const cv::Mat& grey) {
+    return static_cast<int>(std::lround((grey.at<uchar>(10, 10) - 10) / 20.0));
+}
 
 void write_images(const fs::path& dir, int n, const std::string& ext = ".png") {
     fs::create_directories(dir);
@@ -48,9 +50,10 @@ void expect_sequence(ImageSequence& seq, const std::vector<double>& times, doubl
 TEST(ImageSequence, TumFolder) {
     test::TempDir dir;
     write_images(dir.path() / "rgb", 4);
-    std::ofstream(dir.file("rgb.txt")) << "# color images\n# timestamp filename\n"
-                                       << "1305031102.175304 rgb/000000.png\n1305031102.211214 rgb/000001.png\n"
-                                       << "1305031102.243211 rgb/000002.png\n1305031102.275326 rgb/000003.png\n";
+    std::ofstream(dir.file("rgb.txt"))
+        << "# color images\n# timestamp filename\n"
+        << "1305031102.175304 rgb/000000.png\n1305031102.211214 rgb/000001.png\n"
+        << "1305031102.243211 rgb/000002.png\n1305031102.275326 rgb/000003.png\n";
     auto seq = open_image_sequence(dir.path().string());
     EXPECT_EQ(seq->layout(), SequenceLayout::tum);
     expect_sequence(*seq, {1305031102.175304, 1305031102.211214, 1305031102.243211, 1305031102.275326});
@@ -105,7 +108,8 @@ TEST(ImageSequence, VideoFile) {
     {
         cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, {64, 48}, true);
         ASSERT_TRUE(writer.isOpened());
-        for (int i = 0; i < 5; ++i) writer.write(numbered_image(i));
+        for (int i = 0; i < 5; ++i)
+            writer.write(numbered_image(i));
     }
     auto seq = open_image_sequence(path);
     EXPECT_EQ(seq->layout(), SequenceLayout::video);
@@ -137,13 +141,14 @@ TEST(ImageSequence, NotASequence) {
     test::TempDir dir;
     EXPECT_THROW(open_image_sequence(dir.file("nothing-here")), Error);
     EXPECT_THROW(open_image_sequence(dir.path().string(), {.fps = 30}), Error);  // empty folder
-    std::ofstream(dir.file("rgb.txt")) << "0.0 a.png\n0.0 b.png\n";            // not increasing
+    std::ofstream(dir.file("rgb.txt")) << "0.0 a.png\n0.0 b.png\n";              // not increasing
     EXPECT_THROW(open_image_sequence(dir.path().string()), Error);
 }
 
 TEST(ImageSequence, SharedKittiSequence) {
     const auto path = test::shared_path("data/kitti07_first160");
-    if (path.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+    if (path.empty())
+        GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
     auto seq = open_image_sequence(path.string());
     EXPECT_EQ(seq->layout(), SequenceLayout::kitti);
     EXPECT_EQ(seq->size(), 160u);

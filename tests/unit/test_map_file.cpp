@@ -58,7 +58,7 @@ void expect_same_map(const data::Map& a, const data::Map& b) {
 }
 
 class MapFileTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         test::build_fixture_map(map_);
         settings_ = test::fixture_settings();
@@ -82,7 +82,8 @@ std::string decode_error(const Bytes& b) {
 void reseal(Bytes& b) {
     const std::uint64_t payload = b.size() - 32;
     std::memcpy(b.data() + 16, &payload, 8);
-    const auto crc = static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), b.data() + 32, static_cast<uInt>(payload)));
+    const auto crc =
+        static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), b.data() + 32, static_cast<uInt>(payload)));
     std::memcpy(b.data() + 24, &crc, 4);
 }
 
@@ -92,7 +93,8 @@ std::size_t section_body(const Bytes& b, const char* name) {
     while (pos + 12 <= b.size()) {
         std::uint64_t len;
         std::memcpy(&len, b.data() + pos + 4, 8);
-        if (std::memcmp(b.data() + pos, name, 4) == 0) return pos + 12;
+        if (std::memcmp(b.data() + pos, name, 4) == 0)
+            return pos + 12;
         pos += 12 + len;
     }
     return 0;
@@ -118,7 +120,8 @@ TEST_F(MapFileTest, ARestoredMapKeepsGrowingWithFreshIds) {
     const auto ids = map_.point_ids();
     const data::PointId fresh = loaded.map->add_point(Eigen::Vector3d(0, 0, 5), 0).id();
     EXPECT_GT(fresh, ids.back());
-    const data::KeyframeId kf = loaded.map->add_keyframe(99, Timestamp::from_ns(5), {}, Eigen::Isometry3d::Identity(), 640, 480).id();
+    const data::KeyframeId kf =
+        loaded.map->add_keyframe(99, Timestamp::from_ns(5), {}, Eigen::Isometry3d::Identity(), 640, 480).id();
     EXPECT_EQ(kf, 6);
 }
 
@@ -131,7 +134,9 @@ TEST_F(MapFileTest, SaveLoadFileRoundTrip) {
     expect_same_map(map_, *loaded.map);
     // Saving over it again leaves exactly one file behind: no temporary files.
     mapfile::save(path, loaded.settings, *loaded.map);
-    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 1);
+    EXPECT_EQ(
+        std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()),
+        1);
     EXPECT_EQ(test::read_file(path), std::string(bytes_.begin(), bytes_.end()));
 }
 
@@ -143,7 +148,9 @@ TEST_F(MapFileTest, FailedSaveLeavesTheOldFileAndNoTemporary) {
     std::filesystem::create_directories(dir.path() / "busy" / "child");
     EXPECT_THROW(mapfile::save(dir.file("busy"), settings_, map_), Error);
     EXPECT_THROW(mapfile::save(dir.file("missing/route.map"), settings_, map_), Error);
-    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()), 2);
+    EXPECT_EQ(
+        std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()),
+        2);
     EXPECT_NO_THROW(mapfile::load(good));
 }
 
@@ -242,7 +249,8 @@ TEST_F(MapFileTest, DroppingUnmatchedFeaturesKeepsEveryLinkAndShrinksTheFile) {
     const std::size_t before = grown.keyframe(0)->features().size();
     std::vector<std::size_t> with_points;
     for (std::size_t i = 0; i < before; ++i) {
-        if (grown.keyframe(0)->point(i) != data::kNone) with_points.push_back(i);
+        if (grown.keyframe(0)->point(i) != data::kNone)
+            with_points.push_back(i);
     }
     ASSERT_LT(with_points.size(), before);  // the fixture has single-view features
     const auto positions_before = grown.point_ids();

@@ -46,7 +46,8 @@ TEST(OrbExtractor, GivesTheAskedNumberSpreadOverTheImage) {
         ASSERT_GE(k.octave, 0);
         ASSERT_LT(k.octave, 8);
         ++per_level[static_cast<std::size_t>(k.octave)];
-        ++cells[static_cast<std::size_t>(std::min(5, static_cast<int>(k.pt.y / 80)) * 8 + std::min(7, static_cast<int>(k.pt.x / 80)))];
+        ++cells[static_cast<std::size_t>(std::min(5, static_cast<int>(k.pt.y / 80)) * 8 +
+                                         std::min(7, static_cast<int>(k.pt.x / 80)))];
     }
     const auto n = static_cast<double>(f.size());
     for (int c : cells) {
@@ -54,7 +55,8 @@ TEST(OrbExtractor, GivesTheAskedNumberSpreadOverTheImage) {
         EXPECT_LT(c / n, 0.05);
     }
     // Features on every level, fewer on the smaller ones.
-    for (int l : per_level) EXPECT_GT(l, 0);
+    for (int l : per_level)
+        EXPECT_GT(l, 0);
     EXPECT_GT(per_level[0], per_level[7]);
 }
 
@@ -68,7 +70,9 @@ class OrbRotation : public ::testing::TestWithParam<RotationCase> {};
 // the features repeat at the same place and level (the even spread keeps weak corners, whose ranking
 // changes under rotation: a known gap to OpenCV's Harris-ranked ORB), and of those about 90 % find
 // their counterpart by descriptor alone among all 2000 features of the other image.
-INSTANTIATE_TEST_SUITE_P(Angles, OrbRotation, ::testing::Values(RotationCase{5, 0.45}, RotationCase{15, 0.45}, RotationCase{30, 0.45}));
+INSTANTIATE_TEST_SUITE_P(Angles, OrbRotation,
+                         ::testing::Values(RotationCase{5, 0.45}, RotationCase{15, 0.45},
+                                           RotationCase{30, 0.45}));
 
 TEST_P(OrbRotation, DescriptorsSurviveAnInPlaneRotation) {
     const cv::Mat a = textured_image(2);
@@ -83,17 +87,22 @@ TEST_P(OrbRotation, DescriptorsSurviveAnInPlaneRotation) {
     int considered = 0, repeated = 0, matched = 0, angle_ok = 0;
     for (std::size_t i = 0; i < fa.size(); ++i) {
         const cv::Point2f p = fa.keypoints[i].pt;
-        if (cv::norm(p - cv::Point2f(319.5f, 239.5f)) > 180) continue;  // stays inside the rotated image
+        if (cv::norm(p - cv::Point2f(319.5f, 239.5f)) > 180)
+            continue;  // stays inside the rotated image
         ++considered;
-        const cv::Point2f q(static_cast<float>(rot.at<double>(0, 0) * p.x + rot.at<double>(0, 1) * p.y + rot.at<double>(0, 2)),
-                            static_cast<float>(rot.at<double>(1, 0) * p.x + rot.at<double>(1, 1) * p.y + rot.at<double>(1, 2)));
+        const cv::Point2f q(static_cast<float>(rot.at<double>(0, 0) * p.x + rot.at<double>(0, 1) * p.y +
+                                               rot.at<double>(0, 2)),
+                            static_cast<float>(rot.at<double>(1, 0) * p.x + rot.at<double>(1, 1) * p.y +
+                                               rot.at<double>(1, 2)));
         const int level = fa.keypoints[i].octave;
         const double tolerance = 2.0 * std::pow(1.2, level);
         int truth = -1;
         for (std::size_t j = 0; j < fb.size(); ++j) {
-            if (fb.keypoints[j].octave == level && cv::norm(fb.keypoints[j].pt - q) < tolerance) truth = static_cast<int>(j);
+            if (fb.keypoints[j].octave == level && cv::norm(fb.keypoints[j].pt - q) < tolerance)
+                truth = static_cast<int>(j);
         }
-        if (truth < 0) continue;
+        if (truth < 0)
+            continue;
         ++repeated;
         int best = -1, best_d = 256;
         for (std::size_t j = 0; j < fb.size(); ++j) {
@@ -104,11 +113,16 @@ TEST_P(OrbRotation, DescriptorsSurviveAnInPlaneRotation) {
             }
         }
         const cv::KeyPoint& k = fb.keypoints[static_cast<std::size_t>(best)];
-        if (cv::norm(k.pt - q) < 1.5 * tolerance) ++matched;
+        if (cv::norm(k.pt - q) < 1.5 * tolerance)
+            ++matched;
         // OpenCV's rotation is counter-clockwise on screen; keypoint angles grow clockwise (y down).
-        double da = std::fmod(fa.keypoints[i].angle - fb.keypoints[static_cast<std::size_t>(truth)].angle - angle + 720.0, 360.0);
-        if (da > 180) da -= 360;
-        if (std::abs(da) < 10) ++angle_ok;
+        double da = std::fmod(
+            fa.keypoints[i].angle - fb.keypoints[static_cast<std::size_t>(truth)].angle - angle + 720.0,
+            360.0);
+        if (da > 180)
+            da -= 360;
+        if (std::abs(da) < 10)
+            ++angle_ok;
     }
     ASSERT_GT(considered, 500);
     EXPECT_GT(static_cast<double>(repeated) / considered, GetParam().min_repeatable);

@@ -35,8 +35,10 @@ TEST(Polyline, ProjectWithinKeepsToTheWindow) {
 
 TEST(Polyline, RdpKeepsCornersAndEnds) {
     std::vector<Eigen::Vector2d> pts;
-    for (int i = 0; i <= 50; ++i) pts.emplace_back(0, 0.1 * i + (i % 2) * 0.001);
-    for (int i = 1; i <= 50; ++i) pts.emplace_back(-0.1 * i, 5.0);
+    for (int i = 0; i <= 50; ++i)
+        pts.emplace_back(0, 0.1 * i + (i % 2) * 0.001);
+    for (int i = 1; i <= 50; ++i)
+        pts.emplace_back(-0.1 * i, 5.0);
     const auto simple = simplify_rdp(pts, 0.05);
     ASSERT_EQ(simple.size(), 3u);
     EXPECT_TRUE(simple[1].isApprox(Eigen::Vector2d(0, 5.0)));
@@ -53,8 +55,8 @@ TEST(GroundPlane, LookRotationIsARotationWithYDown) {
     const Eigen::Matrix3d r = look_rotation({0.3, -0.1, 0.9});
     EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
     EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
-    EXPECT_LT(r.col(1).y(), 0);            // camera y points down
-    EXPECT_NEAR(r.col(0).y(), 0, 1e-12);   // no roll
+    EXPECT_LT(r.col(1).y(), 0);           // camera y points down
+    EXPECT_NEAR(r.col(0).y(), 0, 1e-12);  // no roll
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ std::vector<Eigen::Vector3d> inner_corners(const World& w) {
     std::vector<Eigen::Vector3d> out;
     const double sq = kSquareTexels / kTexelsPerMetre;
     for (int r = 1; r < kRows; ++r)
-        for (int c = 1; c < kSquares; ++c) out.push_back(s.origin + (c + 1) * sq * s.u_axis + (r + 1) * sq * s.v_axis);
+        for (int c = 1; c < kSquares; ++c)
+            out.push_back(s.origin + (c + 1) * sq * s.u_axis + (r + 1) * sq * s.v_axis);
     return out;
 }
 
@@ -94,8 +95,8 @@ TEST(Renderer, ChessboardCornersWithRadialDistortion) {
 }
 
 // Nearest surface along the ray through pixel (x, y), by testing every rectangle.
-std::pair<int, double> ray_cast(const World& w, const camera::PinholeCamera& cam, const Eigen::Isometry3d& pose,
-                                double x, double y) {
+std::pair<int, double> ray_cast(const World& w, const camera::PinholeCamera& cam,
+                                const Eigen::Isometry3d& pose, double x, double y) {
     const Eigen::Vector3d dir_cam((x - cam.cx()) / cam.fx(), (y - cam.cy()) / cam.fy(), 1.0);
     const Eigen::Vector3d d = pose.linear() * dir_cam, c = pose.translation();
     int best = -1;
@@ -103,12 +104,15 @@ std::pair<int, double> ray_cast(const World& w, const camera::PinholeCamera& cam
     for (std::size_t i = 0; i < w.surfaces.size(); ++i) {
         const Surface& s = w.surfaces[i];
         const double denom = s.normal().dot(d);
-        if (std::abs(denom) < 1e-12) continue;
+        if (std::abs(denom) < 1e-12)
+            continue;
         const double lambda = s.normal().dot(s.origin - c) / denom;  // depth along z_cam (dir_cam.z = 1)
-        if (lambda <= 0.02) continue;
+        if (lambda <= 0.02)
+            continue;
         const Eigen::Vector3d hit = c + lambda * d;
         const double a = (hit - s.origin).dot(s.u_axis), b = (hit - s.origin).dot(s.v_axis);
-        if (a < 0 || a > s.width || b < 0 || b > s.height) continue;
+        if (a < 0 || a > s.width || b < 0 || b > s.height)
+            continue;
         if (lambda < best_depth) {
             best_depth = lambda;
             best = static_cast<int>(i);
@@ -118,7 +122,7 @@ std::pair<int, double> ray_cast(const World& w, const camera::PinholeCamera& cam
 }
 
 class RenderedScene : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         SceneSpec spec;
         spec.route = named_route("L");
@@ -177,16 +181,20 @@ void expect_corners_everywhere(Simulation& sim, int min_corners, double min_cell
         cv::FAST(grey, kps, 20, true);
         cv::FAST(grey, weak, 7, true);
         bool cells[6][8] = {};
-        for (const auto& k : weak) cells[static_cast<int>(k.pt.y) * 6 / 480][static_cast<int>(k.pt.x) * 8 / 640] = true;
+        for (const auto& k : weak)
+            cells[static_cast<int>(k.pt.y) * 6 / 480][static_cast<int>(k.pt.x) * 8 / 640] = true;
         int covered = 0;
         for (auto& row : cells)
-            for (bool c : row) covered += c;
+            for (bool c : row)
+                covered += c;
         EXPECT_GE(static_cast<int>(kps.size()), min_corners) << "frame " << f;
         EXPECT_GE(covered / 48.0, min_cell_share) << "frame " << f;
     }
 }
 
-TEST_F(RenderedScene, EveryFrameHasCornersAllOverWithPhotos) { expect_corners_everywhere(*sim_, 400, 0.8); }
+TEST_F(RenderedScene, EveryFrameHasCornersAllOverWithPhotos) {
+    expect_corners_everywhere(*sim_, 400, 0.8);
+}
 
 TEST(RendererTextures, ProceduralOnlyFallbackHasCornersToo) {
     SceneSpec spec;

@@ -18,14 +18,17 @@ TEST(RingBuffer, RejectsNonPowerOfTwoCapacity) {
 TEST(RingBuffer, FifoOrderAndEmpty) {
     RingBuffer<int> rb(4, Overflow::reject);
     EXPECT_FALSE(rb.pop().has_value());
-    for (int i = 0; i < 4; ++i) EXPECT_TRUE(rb.push(i));
-    for (int i = 0; i < 4; ++i) EXPECT_EQ(rb.pop().value(), i);
+    for (int i = 0; i < 4; ++i)
+        EXPECT_TRUE(rb.push(i));
+    for (int i = 0; i < 4; ++i)
+        EXPECT_EQ(rb.pop().value(), i);
     EXPECT_FALSE(rb.pop().has_value());
 }
 
 TEST(RingBuffer, RejectPolicyRefusesWhenFullAndCounts) {
     RingBuffer<int> rb(4, Overflow::reject);
-    for (int i = 0; i < 4; ++i) ASSERT_TRUE(rb.push(i));
+    for (int i = 0; i < 4; ++i)
+        ASSERT_TRUE(rb.push(i));
     EXPECT_FALSE(rb.push(99));
     EXPECT_EQ(rb.dropped(), 1u);
     EXPECT_EQ(rb.pop().value(), 0);  // the oldest survived
@@ -33,16 +36,19 @@ TEST(RingBuffer, RejectPolicyRefusesWhenFullAndCounts) {
 
 TEST(RingBuffer, DropOldestKeepsTheNewest) {
     RingBuffer<int> rb(4, Overflow::drop_oldest);
-    for (int i = 0; i < 10; ++i) EXPECT_TRUE(rb.push(i));
+    for (int i = 0; i < 10; ++i)
+        EXPECT_TRUE(rb.push(i));
     EXPECT_EQ(rb.dropped(), 6u);
     std::vector<int> got;
-    while (auto v = rb.pop()) got.push_back(*v);
+    while (auto v = rb.pop())
+        got.push_back(*v);
     EXPECT_EQ(got, (std::vector<int>{6, 7, 8, 9}));
 }
 
 TEST(RingBuffer, PopNewestDiscardsOlderItems) {
     RingBuffer<int> rb(8, Overflow::reject);
-    for (int i = 0; i < 5; ++i) rb.push(i);
+    for (int i = 0; i < 5; ++i)
+        rb.push(i);
     EXPECT_EQ(rb.pop_newest().value(), 4);
     EXPECT_EQ(rb.dropped(), 4u);
     EXPECT_FALSE(rb.pop_newest().has_value());
@@ -72,14 +78,16 @@ void stress(Overflow policy) {
                 ASSERT_EQ(v->size(), 3u);
                 ASSERT_EQ((*v)[2], (*v)[0] * 2);
             } else if (done.load(std::memory_order_acquire)) {
-                while (auto rest = rb.pop()) received.push_back(rest->at(0));
+                while (auto rest = rb.pop())
+                    received.push_back(rest->at(0));
                 break;
             }
         }
     });
     int refused = 0;
     for (int i = 0; i < kItems; ++i) {
-        if (!rb.push(std::vector<int>{i, 1, 2 * i})) ++refused;
+        if (!rb.push(std::vector<int>{i, 1, 2 * i}))
+            ++refused;
     }
     done.store(true, std::memory_order_release);
     consumer.join();
@@ -97,8 +105,12 @@ void stress(Overflow policy) {
     }
 }
 
-TEST(RingBufferStress, RejectPolicyTwoThreads) { stress(Overflow::reject); }
-TEST(RingBufferStress, DropOldestTwoThreads) { stress(Overflow::drop_oldest); }
+TEST(RingBufferStress, RejectPolicyTwoThreads) {
+    stress(Overflow::reject);
+}
+TEST(RingBufferStress, DropOldestTwoThreads) {
+    stress(Overflow::drop_oldest);
+}
 
 }  // namespace
 }  // namespace blindnav

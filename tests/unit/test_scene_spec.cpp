@@ -18,12 +18,13 @@ TEST(SceneSpec, ReadsJsonAndYamlAlike) {
         "surfaces": [{"origin": [0,0,3], "u": [1,0,0], "v": [0,1,0], "width": 0.5, "height": 1, "material": "brick"}],
         "obstacles": [{"position": [0, 3], "class": "person", "width": 0.6, "height": 1.7, "facing": [0, -1]}],
         "walker": {"navigate_speed": 1.1, "start_offset": [0.1, 0], "excursions": [{"start_m": 2, "duration_s": 2.5, "offset_m": 0.85}]}})";
-    std::ofstream(dir.file("s.yaml")) << "name: hall\nroute: [[0,0],[0,5],[3,5]]\nkind: indoor\ncorridor_width: 2.2\n"
-                                         "eye_height: 1.7\nseed: 9\nsurfaces:\n  - {origin: [0,0,3], u: [1,0,0], v: [0,1,0], "
-                                         "width: 0.5, height: 1, material: brick}\nobstacles:\n  - {position: [0, 3], "
-                                         "class: person, width: 0.6, height: 1.7, facing: [0, -1]}\nwalker:\n  "
-                                         "navigate_speed: 1.1\n  start_offset: [0.1, 0]\n  excursions:\n    - {start_m: 2, "
-                                         "duration_s: 2.5, offset_m: 0.85}\n";
+    std::ofstream(dir.file("s.yaml"))
+        << "name: hall\nroute: [[0,0],[0,5],[3,5]]\nkind: indoor\ncorridor_width: 2.2\n"
+           "eye_height: 1.7\nseed: 9\nsurfaces:\n  - {origin: [0,0,3], u: [1,0,0], v: [0,1,0], "
+           "width: 0.5, height: 1, material: brick}\nobstacles:\n  - {position: [0, 3], "
+           "class: person, width: 0.6, height: 1.7, facing: [0, -1]}\nwalker:\n  "
+           "navigate_speed: 1.1\n  start_offset: [0.1, 0]\n  excursions:\n    - {start_m: 2, "
+           "duration_s: 2.5, offset_m: 0.85}\n";
     for (const char* name : {"s.json", "s.yaml"}) {
         const SceneSpec s = load_scene_spec(dir.file(name));
         EXPECT_EQ(s.name, "hall") << name;
@@ -62,8 +63,10 @@ TEST(SceneSpec, BadFieldsAreNamed) {
     expect_error(R"({"route": [[0,0],[0,"a"]]})", "route");
     expect_error(R"({"route": [[0,0],[0,5]], "corridor_width": -1})", "corridor_width");
     expect_error(R"({"route": [[0,0],[0,5]], "kind": "underwater"})", "kind");
-    expect_error(R"({"route": [[0,0],[0,5]], "surfaces": [{"origin": [0,0], "u": [1,0,0], "v": [0,1,0]}]})", "surfaces[0].origin");
-    expect_error(R"({"route": [[0,0],[0,5]], "surfaces": [{"origin": [0,0,0], "u": [1,0,0], "v": [1,1,0]}]})", "perpendicular");
+    expect_error(R"({"route": [[0,0],[0,5]], "surfaces": [{"origin": [0,0], "u": [1,0,0], "v": [0,1,0]}]})",
+                 "surfaces[0].origin");
+    expect_error(R"({"route": [[0,0],[0,5]], "surfaces": [{"origin": [0,0,0], "u": [1,0,0], "v": [1,1,0]}]})",
+                 "perpendicular");
     expect_error(R"({"route": [[0,0],[0,5]], "walker": {"excursions": [{"duration_s": 2}]}})", "start_m");
     expect_error(R"({"route": [[0,0],[0,5]],)", "not valid JSON");
     EXPECT_THROW(load_scene_spec(dir.file("missing.json")), Error);

@@ -23,7 +23,8 @@ Eigen::Vector2d project(const Eigen::Isometry3d& world_to_camera, const Eigen::V
 
 Eigen::Isometry3d pose(double yaw_deg, const Eigen::Vector3d& centre) {
     Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
-    camera_to_world.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    camera_to_world.linear() =
+        Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
     camera_to_world.translation() = centre;
     return camera_to_world.inverse();
 }
@@ -50,17 +51,20 @@ struct TwoViews {
     std::vector<int> matches;
     std::vector<Eigen::Vector3d> truth;  // point of each feature of view 1
 };
-TwoViews make_two_views(const std::vector<Eigen::Vector3d>& pts, const Eigen::Isometry3d& t2, double noise, unsigned seed) {
+TwoViews make_two_views(const std::vector<Eigen::Vector3d>& pts, const Eigen::Isometry3d& t2, double noise,
+                        unsigned seed) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> n(0, noise);
     TwoViews v;
     for (const auto& p : pts) {
         const Eigen::Vector2d a = project(Eigen::Isometry3d::Identity(), p) + Eigen::Vector2d(n(rng), n(rng));
         const Eigen::Vector2d b = project(t2, p) + Eigen::Vector2d(n(rng), n(rng));
-        if (!kCamera.in_image(a) || !kCamera.in_image(b) || (t2 * p).z() < 0.5) continue;
+        if (!kCamera.in_image(a) || !kCamera.in_image(b) || (t2 * p).z() < 0.5)
+            continue;
         for (auto* f : {&v.f1, &v.f2}) {
             const Eigen::Vector2d& x = f == &v.f1 ? a : b;
-            f->keypoints.emplace_back(static_cast<float>(x.x()), static_cast<float>(x.y()), 31.f, 0.f, 0.f, 0);
+            f->keypoints.emplace_back(static_cast<float>(x.x()), static_cast<float>(x.y()), 31.f, 0.f, 0.f,
+                                      0);
             f->undistorted.push_back(x);
             f->descriptors.push_back({});
         }
@@ -79,7 +83,8 @@ TEST(Triangulation, RecoversAnExactPointAndRefusesOneBehindTheCamera) {
     EXPECT_LT((*x - p).norm(), 1e-6);
     // The same pixels with the second camera's baseline reversed put the point behind one of them.
     const Eigen::Vector3d behind(0.3, -0.2, -5.0);
-    EXPECT_FALSE(solve::triangulate_checked(kCamera, t1, t2, project(t1, behind), project(t2, behind), {}).has_value());
+    EXPECT_FALSE(solve::triangulate_checked(kCamera, t1, t2, project(t1, behind), project(t2, behind), {})
+                     .has_value());
 }
 
 TEST(TwoView, RecoversTheRelativePoseOfAGeneralScene) {
@@ -92,7 +97,8 @@ TEST(TwoView, RecoversTheRelativePoseOfAGeneralScene) {
     EXPECT_EQ(r->model, "fundamental");
     // A minimal-sample solution: close, and refined by the bundle adjustment that follows it.
     EXPECT_LT(rotation_error_deg(r->camera2_from_camera1.linear(), t2.linear()), 0.5);
-    const double angle = std::acos(r->camera2_from_camera1.translation().normalized().dot(t2.translation().normalized()));
+    const double angle =
+        std::acos(r->camera2_from_camera1.translation().normalized().dot(t2.translation().normalized()));
     EXPECT_LT(angle * 180 / M_PI, 4.0);
     EXPECT_GT(r->points.size(), v.truth.size() * 9 / 10);
 
@@ -101,13 +107,16 @@ TEST(TwoView, RecoversTheRelativePoseOfAGeneralScene) {
     ba.cameras = {{Eigen::Isometry3d::Identity(), true}, {r->camera2_from_camera1, false}};
     for (std::size_t k = 0; k < r->pairs.size(); ++k) {
         ba.points.push_back(r->points[k]);
-        ba.observations.push_back({0, k, v.f1.undistorted[static_cast<std::size_t>(r->pairs[k].first)], 1.0, false});
-        ba.observations.push_back({1, k, v.f2.undistorted[static_cast<std::size_t>(r->pairs[k].second)], 1.0, false});
+        ba.observations.push_back(
+            {0, k, v.f1.undistorted[static_cast<std::size_t>(r->pairs[k].first)], 1.0, false});
+        ba.observations.push_back(
+            {1, k, v.f2.undistorted[static_cast<std::size_t>(r->pairs[k].second)], 1.0, false});
     }
     ASSERT_TRUE(optimize::bundle_adjust(kCamera, ba, {.iterations = 20, .robust = true}));
     const Eigen::Isometry3d refined = ba.cameras[1].world_to_camera;
     EXPECT_LT(rotation_error_deg(refined.linear(), t2.linear()), 0.1);
-    EXPECT_LT(std::acos(refined.translation().normalized().dot(t2.translation().normalized())) * 180 / M_PI, 1.5);
+    EXPECT_LT(std::acos(refined.translation().normalized().dot(t2.translation().normalized())) * 180 / M_PI,
+              1.5);
     // Points agree with the truth once the unknown scale is fixed by the true baseline.
     const double scale = t2.translation().norm() / refined.translation().norm();
     std::vector<double> rel;
@@ -123,14 +132,16 @@ TEST(TwoView, RecoversThePoseOfAPlanarScene) {
     std::vector<Eigen::Vector3d> wall;  // a wall 4 m ahead: the homography case
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1, 1);
-    for (int i = 0; i < 500; ++i) wall.emplace_back(2.5 * u(rng), 1.8 * u(rng), 4.0 + 0.5 * u(rng) * 0.01);
+    for (int i = 0; i < 500; ++i)
+        wall.emplace_back(2.5 * u(rng), 1.8 * u(rng), 4.0 + 0.5 * u(rng) * 0.01);
     const Eigen::Isometry3d t2 = pose(-3, {-0.35, 0, 0.05});
     const TwoViews v = make_two_views(wall, t2, 0.5, 6);
     std::string reason;
     const auto r = solve::initialize_two_view(kCamera, v.f1, v.f2, v.matches, {}, &reason);
     ASSERT_TRUE(r.has_value()) << reason;
     EXPECT_LT(rotation_error_deg(r->camera2_from_camera1.linear(), t2.linear()), 0.3);
-    const double angle = std::acos(r->camera2_from_camera1.translation().normalized().dot(t2.translation().normalized()));
+    const double angle =
+        std::acos(r->camera2_from_camera1.translation().normalized().dot(t2.translation().normalized()));
     EXPECT_LT(angle * 180 / M_PI, 3.0);
 }
 
@@ -152,21 +163,25 @@ TEST(PoseOptimizer, ConvergesFromAPerturbedPoseAndFlagsOutliers) {
     std::vector<bool> is_outlier;
     for (std::size_t i = 0; i < pts.size(); ++i) {
         const Eigen::Vector3d w = truth.inverse() * pts[i];  // points in front of the true camera
-        const bool outlier = i % 5 == 0;                      // 20 % wrong matches
-        const Eigen::Vector2d px = outlier ? Eigen::Vector2d(u(rng), u(rng) * 0.75) : project(truth, w) + Eigen::Vector2d(n(rng), n(rng));
+        const bool outlier = i % 5 == 0;                     // 20 % wrong matches
+        const Eigen::Vector2d px = outlier ? Eigen::Vector2d(u(rng), u(rng) * 0.75)
+                                           : project(truth, w) + Eigen::Vector2d(n(rng), n(rng));
         obs.push_back({px, w, 1.0, false});
         is_outlier.push_back(outlier);
     }
     Eigen::Isometry3d estimate = truth;
-    estimate.linear() = estimate.linear() * Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    estimate.linear() =
+        estimate.linear() * Eigen::AngleAxisd(0.03, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
     estimate.translation() += Eigen::Vector3d(0.05, -0.04, 0.08);
     const int inliers = optimize::optimize_pose(kCamera, obs, estimate);
     EXPECT_LT((estimate.inverse().translation() - truth.inverse().translation()).norm(), 0.01);
     EXPECT_LT(rotation_error_deg(estimate.linear(), truth.linear()), 0.1);
     int caught = 0, wrongly = 0;
     for (std::size_t i = 0; i < obs.size(); ++i) {
-        if (obs[i].outlier && is_outlier[i]) ++caught;
-        if (obs[i].outlier && !is_outlier[i]) ++wrongly;
+        if (obs[i].outlier && is_outlier[i])
+            ++caught;
+        if (obs[i].outlier && !is_outlier[i])
+            ++wrongly;
     }
     EXPECT_GE(caught, 75);  // of 80
     EXPECT_LE(wrongly, 8);  // of 320
@@ -184,7 +199,8 @@ TEST(PoseOptimizer, ConvergesFromAFarStartWithoutOutliers) {
         obs.push_back({project(truth, w), w, 1.0, false});
     }
     Eigen::Isometry3d estimate = truth;
-    estimate.linear() = estimate.linear() * Eigen::AngleAxisd(0.15, Eigen::Vector3d(0, 1, 0.2).normalized()).toRotationMatrix();
+    estimate.linear() = estimate.linear() *
+                        Eigen::AngleAxisd(0.15, Eigen::Vector3d(0, 1, 0.2).normalized()).toRotationMatrix();
     estimate.translation() += Eigen::Vector3d(0.2, 0.1, -0.2);
     EXPECT_EQ(optimize::optimize_pose(kCamera, obs, estimate), 200);
     EXPECT_LT((estimate.inverse().translation() - truth.inverse().translation()).norm(), 1e-6);
@@ -194,7 +210,8 @@ TEST(PoseOptimizer, ConvergesFromAFarStartWithoutOutliers) {
 TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
     const auto truth_points = cloud(300, 12);
     std::vector<Eigen::Isometry3d> truth_poses;
-    for (int k = 0; k < 5; ++k) truth_poses.push_back(pose(2.0 * k, {0.25 * k, 0.01 * k, 0.2 * k}));
+    for (int k = 0; k < 5; ++k)
+        truth_poses.push_back(pose(2.0 * k, {0.25 * k, 0.01 * k, 0.2 * k}));
     optimize::BaProblem problem;
     std::mt19937 rng(13);
     std::normal_distribution<double> n(0, 1);
@@ -202,28 +219,39 @@ TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
         Eigen::Isometry3d start = truth_poses[k];
         if (k >= 2) {  // the first two hold the gauge (and scale)
             start.translation() += 0.03 * Eigen::Vector3d(n(rng), n(rng), n(rng));
-            start.linear() = start.linear() * Eigen::AngleAxisd(0.01, Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized()).toRotationMatrix();
+            start.linear() =
+                start.linear() * Eigen::AngleAxisd(0.01, Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized())
+                                     .toRotationMatrix();
         }
         problem.cameras.push_back({start, k < 2});
     }
     for (std::size_t i = 0; i < truth_points.size(); ++i) {
         problem.points.push_back(truth_points[i] + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng)));
         for (std::size_t k = 0; k < truth_poses.size(); ++k) {
-            const Eigen::Vector2d px = project(truth_poses[k], truth_points[i]) + 0.3 * Eigen::Vector2d(n(rng), n(rng));
-            if (kCamera.in_image(px)) problem.observations.push_back({k, i, px, 1.0, false});
+            const Eigen::Vector2d px =
+                project(truth_poses[k], truth_points[i]) + 0.3 * Eigen::Vector2d(n(rng), n(rng));
+            if (kCamera.in_image(px))
+                problem.observations.push_back({k, i, px, 1.0, false});
         }
     }
     ASSERT_TRUE(optimize::bundle_adjust(kCamera, problem, {.iterations = 30, .robust = true}));
     for (std::size_t k = 2; k < truth_poses.size(); ++k) {
-        EXPECT_LT((problem.cameras[k].world_to_camera.inverse().translation() - truth_poses[k].inverse().translation()).norm(), 0.005) << k;
-        EXPECT_LT(rotation_error_deg(problem.cameras[k].world_to_camera.linear(), truth_poses[k].linear()), 0.05) << k;
+        EXPECT_LT((problem.cameras[k].world_to_camera.inverse().translation() -
+                   truth_poses[k].inverse().translation())
+                      .norm(),
+                  0.005)
+            << k;
+        EXPECT_LT(rotation_error_deg(problem.cameras[k].world_to_camera.linear(), truth_poses[k].linear()),
+                  0.05)
+            << k;
         // Still a rotation.
         const Eigen::Matrix3d r = problem.cameras[k].world_to_camera.linear();
         EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-9);
     }
     // Points: far better than their start (5 cm per axis), at the noise floor of far points.
     std::vector<double> err, start_err;
-    for (std::size_t i = 0; i < truth_points.size(); ++i) err.push_back((problem.points[i] - truth_points[i]).norm());
+    for (std::size_t i = 0; i < truth_points.size(); ++i)
+        err.push_back((problem.points[i] - truth_points[i]).norm());
     std::sort(err.begin(), err.end());
     EXPECT_LT(err[err.size() / 2], 0.03);
     EXPECT_LT(err[err.size() / 2], 0.4 * 0.05 * std::sqrt(3.0));

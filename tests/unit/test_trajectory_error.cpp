@@ -18,7 +18,8 @@ io::Trajectory walk(int n) {
         p.t = 0.1 * i;
         const double yaw = 0.02 * i;
         p.camera_to_world.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
-        p.camera_to_world.translation() = Eigen::Vector3d(std::sin(0.05 * i) * 3, 0.1 * std::cos(0.3 * i), 0.12 * i);
+        p.camera_to_world.translation() =
+            Eigen::Vector3d(std::sin(0.05 * i) * 3, 0.1 * std::cos(0.3 * i), 0.12 * i);
         t.push_back(p);
     }
     return t;
@@ -26,7 +27,8 @@ io::Trajectory walk(int n) {
 
 io::Trajectory transformed(const io::Trajectory& t, const Sim3& s) {
     io::Trajectory out = t;
-    for (auto& p : out) p.camera_to_world = s.apply(p.camera_to_world);
+    for (auto& p : out)
+        p.camera_to_world = s.apply(p.camera_to_world);
     return out;
 }
 
@@ -57,7 +59,8 @@ TEST(Ate, NoiseGivesTheExpectedRmse) {
     io::Trajectory est = gt;
     std::mt19937 rng(7);
     std::normal_distribution<double> g(0, 0.01);
-    for (auto& p : est) p.camera_to_world.translation() += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    for (auto& p : est)
+        p.camera_to_world.translation() += Eigen::Vector3d(g(rng), g(rng), g(rng));
     const AteResult r = absolute_trajectory_error(gt, est, {.align = AlignMode::se3});
     // Isotropic 1 cm noise per axis: rmse = sqrt(3) cm, alignment absorbs a negligible part.
     EXPECT_NEAR(r.stats.rmse, 0.01 * std::sqrt(3.0), 0.0007);
@@ -66,7 +69,8 @@ TEST(Ate, NoiseGivesTheExpectedRmse) {
 TEST(Ate, ConstantOffsetWithoutAlignment) {
     const io::Trajectory gt = walk(50);
     io::Trajectory est = gt;
-    for (auto& p : est) p.camera_to_world.translation() += Eigen::Vector3d(0.3, 0, 0.4);
+    for (auto& p : est)
+        p.camera_to_world.translation() += Eigen::Vector3d(0.3, 0, 0.4);
     const AteResult r = absolute_trajectory_error(gt, est, {.align = AlignMode::none});
     EXPECT_NEAR(r.stats.rmse, 0.5, 1e-12);
     EXPECT_NEAR(r.stats.max, 0.5, 1e-12);
@@ -84,7 +88,8 @@ TEST(Association, PairsWithinTheWindowOnly) {
     EXPECT_EQ(associate(gt, est, 0.02).size(), 50u);
     EXPECT_EQ(associate(gt, est, 0.001).size(), 0u);
     io::Trajectory late = est;
-    for (auto& p : late) p.t += 0.04;
+    for (auto& p : late)
+        p.t += 0.04;
     EXPECT_THROW(absolute_trajectory_error(gt, late, {}), Error);
 }
 
@@ -97,7 +102,8 @@ TEST(Rpe, SingleJumpShowsInOnePair) {
         gt.push_back(p);
     }
     io::Trajectory est = gt;
-    for (int i = 10; i < 20; ++i) est[i].camera_to_world.translation().y() += 0.1;
+    for (int i = 10; i < 20; ++i)
+        est[i].camera_to_world.translation().y() += 0.1;
     const RpeResult r = relative_pose_error(gt, est, {.align = AlignMode::none, .max_dt = 0.01, .delta = 1});
     EXPECT_EQ(r.translation.count, 19u);
     EXPECT_NEAR(r.translation.max, 0.1, 1e-12);
@@ -117,8 +123,8 @@ TEST(Rpe, RotationErrorInDegrees) {
     io::Trajectory gt = walk(10);
     io::Trajectory est = gt;
     for (std::size_t i = 5; i < est.size(); ++i) {
-        est[i].camera_to_world.linear() =
-            est[i].camera_to_world.linear() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        est[i].camera_to_world.linear() = est[i].camera_to_world.linear() *
+                                          Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     }
     const RpeResult r = relative_pose_error(gt, est, {.align = AlignMode::none, .max_dt = 0.01});
     EXPECT_NEAR(r.rotation_deg.max, 0.1 * 180 / M_PI, 1e-6);
@@ -126,7 +132,8 @@ TEST(Rpe, RotationErrorInDegrees) {
 
 TEST(Ate, SharedKittiGroundTruthAgainstItselfAndATransformedCopy) {
     const auto path = test::shared_path("data/kitti07_first160/groundtruth_tum.txt");
-    if (path.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+    if (path.empty())
+        GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
     const io::Trajectory gt = io::read_trajectory(path.string());
     const AteResult self = absolute_trajectory_error(gt, gt, {});
     EXPECT_LT(self.stats.rmse, 1e-9);

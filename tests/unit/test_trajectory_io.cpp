@@ -74,8 +74,8 @@ TEST(TrajectoryIo, ReadsKnownValuesInEachForm) {
     // 90 degrees about z: qz = qw = sqrt(1/2).
     std::ofstream(dir.file("t.txt")) << "# comment\n1.5 1 2 3 0 0 0.7071067811865476 0.7071067811865476\n";
     std::ofstream(dir.file("k.txt")) << "0 -1 0 1 1 0 0 2 0 0 1 3\n";
-    std::ofstream(dir.file("e.csv"))
-        << "#timestamp,px,py,pz,qw,qx,qy,qz,vx\n1500000000,1,2,3,0.7071067811865476,0,0,0.7071067811865476,9\n";
+    std::ofstream(dir.file("e.csv")) << "#timestamp,px,py,pz,qw,qx,qy,qz,vx\n1500000000,1,2,3,0."
+                                        "7071067811865476,0,0,0.7071067811865476,9\n";
     for (const char* name : {"t.txt", "k.txt", "e.csv"}) {
         const Trajectory t = read_trajectory(dir.file(name));
         ASSERT_EQ(t.size(), 1u) << name;
@@ -111,14 +111,16 @@ TEST(TrajectoryIo, BadInputsAreClearErrors) {
 
 TEST(TrajectoryIo, SharedKittiPosesMatchTheTumCopy) {
     const auto dir = test::shared_path("data/kitti07_first160");
-    if (dir.empty()) GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
+    if (dir.empty())
+        GTEST_SKIP() << "shared/data/kitti07_first160 is absent: skipping";
     const Trajectory kitti = read_trajectory((dir / "poses.txt").string());
     const Trajectory tum = read_trajectory((dir / "groundtruth_tum.txt").string());
     ASSERT_EQ(kitti.size(), 160u);
     ASSERT_EQ(tum.size(), 160u);
     for (std::size_t i = 0; i < kitti.size(); ++i) {
         EXPECT_NEAR(kitti[i].t, tum[i].t, 1e-6);
-        EXPECT_LT((kitti[i].camera_to_world.translation() - tum[i].camera_to_world.translation()).norm(), 1e-5);
+        EXPECT_LT((kitti[i].camera_to_world.translation() - tum[i].camera_to_world.translation()).norm(),
+                  1e-5);
         EXPECT_LT((kitti[i].camera_to_world.linear() - tum[i].camera_to_world.linear()).norm(), 1e-5);
     }
 }

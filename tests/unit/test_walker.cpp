@@ -14,7 +14,7 @@ namespace blindnav::sim {
 namespace {
 
 class Walks : public ::testing::TestWithParam<std::string> {
-protected:
+  protected:
     static Simulation make(const std::string& route, std::uint64_t seed) {
         SceneSpec spec;
         spec.route = named_route(route);
@@ -24,12 +24,14 @@ protected:
 };
 
 // Brute-force distance from p to the polyline through `pts` (dense sampling, 1 mm).
-double brute_distance(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& p, std::size_t from, std::size_t to) {
+double brute_distance(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& p, std::size_t from,
+                      std::size_t to) {
     double best = 1e18;
     for (std::size_t i = from; i + 1 < std::min(to, pts.size()); ++i) {
         const Eigen::Vector2d a = pts[i], b = pts[i + 1];
         const int n = std::max(1, static_cast<int>((b - a).norm() / 0.001));
-        for (int k = 0; k <= n; ++k) best = std::min(best, (a + (b - a) * (double(k) / n) - p).norm());
+        for (int k = 0; k <= n; ++k)
+            best = std::min(best, (a + (b - a) * (double(k) / n) - p).norm());
     }
     return best;
 }
@@ -84,7 +86,8 @@ TEST_P(Walks, LabelsAgreeWithIndependentGeometry) {
     Simulation sim = make(GetParam(), 3);
     const auto& rec = sim.samples(Pass::record);
     std::vector<Eigen::Vector2d> track;
-    for (const auto& w : rec) track.emplace_back(w.camera_to_world.translation().x(), w.camera_to_world.translation().z());
+    for (const auto& w : rec)
+        track.emplace_back(w.camera_to_world.translation().x(), w.camera_to_world.translation().z());
     const auto& nav = sim.samples(Pass::navigate);
     int off = 0, aligned = 0;
     for (std::size_t i = 0; i < nav.size(); ++i) {
@@ -97,8 +100,10 @@ TEST_P(Walks, LabelsAgreeWithIndependentGeometry) {
         const double progress = nav[i].s;
         std::size_t from = 0, to = track.size();
         for (std::size_t k = 0; k < rec.size(); ++k) {
-            if (rec[k].s < progress - 3.0) from = k;
-            if (rec[k].s > progress + 3.0 && to == track.size()) to = k + 1;
+            if (rec[k].s < progress - 3.0)
+                from = k;
+            if (rec[k].s > progress + 3.0 && to == track.size())
+                to = k + 1;
         }
         const double truth = brute_distance(track, g, from, to);
         EXPECT_NEAR(f.label.lateral_m, truth, 0.002) << "frame " << i;
@@ -118,7 +123,8 @@ TEST_P(Walks, LabelsAgreeWithIndependentGeometry) {
         const double misalign = std::acos(std::clamp(heading.dot(along), -1.0, 1.0)) * 180 / std::numbers::pi;
         if (f.label.lateral_m > 0.3 && misalign < 5) {
             EXPECT_EQ(f.label.angle_to_route_deg > 0, f.label.signed_lateral_m < 0)
-                << "frame " << i << " angle " << f.label.angle_to_route_deg << " signed " << f.label.signed_lateral_m;
+                << "frame " << i << " angle " << f.label.angle_to_route_deg << " signed "
+                << f.label.signed_lateral_m;
             if (GetParam() == "straight") {
                 const double expected = std::atan2(f.label.lateral_m, 1.5) * 180 / std::numbers::pi;
                 EXPECT_NEAR(std::abs(f.label.angle_to_route_deg), expected, misalign + 1.0) << "frame " << i;
@@ -156,9 +162,11 @@ TEST_P(Walks, ObstacleDistanceAndBoxMatchTheBoard) {
                 const Eigen::Vector3d pc = f.camera_to_world.inverse() * p;
                 all_in_front = all_in_front && pc.z() > 0.1;
                 const Eigen::Vector2d px = cam.project(pc);
-                x0 = std::min(x0, px.x()), y0 = std::min(y0, px.y()), x1 = std::max(x1, px.x()), y1 = std::max(y1, px.y());
+                x0 = std::min(x0, px.x()), y0 = std::min(y0, px.y()), x1 = std::max(x1, px.x()),
+                y1 = std::max(y1, px.y());
             }
-            if (!all_in_front) continue;
+            if (!all_in_front)
+                continue;
             EXPECT_GE(v.box.x, std::floor(x0) - 1);
             EXPECT_GE(v.box.y, std::floor(y0) - 1);
             EXPECT_LE(v.box.x + v.box.width - 1, std::ceil(x1) + 1);

@@ -33,33 +33,40 @@ struct DetectArgs {
 nlohmann::json to_json(const std::vector<detect::Detection>& ds) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& d : ds) {
-        out.push_back({{"class", d.label}, {"score", d.score}, {"box", {d.box.x, d.box.y, d.box.width, d.box.height}}});
+        out.push_back(
+            {{"class", d.label}, {"score", d.score}, {"box", {d.box.x, d.box.y, d.box.width, d.box.height}}});
     }
     return out;
 }
 
 void run(const DetectArgs& a) {
-    if (a.image.empty() == a.images.empty()) throw Error("give exactly one of --image and --images");
-    if (a.threads < 1 || a.threads > 64) throw Error("--threads must be in [1, 64]");
+    if (a.image.empty() == a.images.empty())
+        throw Error("give exactly one of --image and --images");
+    if (a.threads < 1 || a.threads > 64)
+        throw Error("--threads must be in [1, 64]");
     cv::setNumThreads(a.threads);
     const auto [name, dir] = resolve_model(a.model);
     const auto manifest = detect::load_manifest(a.manifest.empty() ? default_manifest() : a.manifest);
     detect::DetectorOptions options;
     options.score_threshold = a.threshold;
-    if (!a.all_classes) options.classes = detect::walker_classes();
+    if (!a.all_classes)
+        options.classes = detect::walker_classes();
     detect::Detector detector(detect::find_model(manifest, name), dir, options);
     if (!a.image.empty()) {
         const cv::Mat image = cv::imread(a.image, cv::IMREAD_COLOR);
-        if (image.empty()) throw Error(a.image + ": cannot read the image");
+        if (image.empty())
+            throw Error(a.image + ": cannot read the image");
         const auto ds = detector.detect(image);
         if (!a.out.empty()) {
             cv::Mat annotated = image.clone();
             for (const auto& d : ds) {
                 cv::rectangle(annotated, d.box, cv::Scalar(0, 255, 0), 2);
-                cv::putText(annotated, d.label, cv::Point(static_cast<int>(d.box.x), static_cast<int>(d.box.y) + 14), cv::FONT_HERSHEY_SIMPLEX,
-                            0.5, cv::Scalar(0, 255, 0), 1);
+                cv::putText(annotated, d.label,
+                            cv::Point(static_cast<int>(d.box.x), static_cast<int>(d.box.y) + 14),
+                            cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 255, 0), 1);
             }
-            if (!cv::imwrite(a.out, annotated)) throw Error(a.out + ": cannot write");
+            if (!cv::imwrite(a.out, annotated))
+                throw Error(a.out + ": cannot write");
         }
         std::cout << nlohmann::json{{"model", name}, {"detections", to_json(ds)}}.dump() << std::endl;
         return;
@@ -72,11 +79,15 @@ void run(const DetectArgs& a) {
         // Sequences are read in grey (SLAM's input); the detector takes it as it is.
         const auto t0 = std::chrono::steady_clock::now();
         detections += detector.detect(img->grey).size();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         progress.update(++frames, std::max(frames, seq->size()));
     }
     std::sort(ms.begin(), ms.end());
-    std::cout << nlohmann::json{{"model", name}, {"frames", frames}, {"detections", detections}, {"threads", a.threads},
+    std::cout << nlohmann::json{{"model", name},
+                                {"frames", frames},
+                                {"detections", detections},
+                                {"threads", a.threads},
                                 {"median_ms", ms.empty() ? 0 : ms[ms.size() / 2]}}
                      .dump()
               << std::endl;
@@ -94,7 +105,8 @@ void add_detect_command(CLI::App& app) {
     cmd->add_option("--manifest", a->manifest, "model manifest (default models/manifest.json)");
     cmd->add_option("--threshold", a->threshold, "score threshold");
     cmd->add_option("--threads", a->threads, "OpenCV threads");
-    cmd->add_flag("--all-classes", a->all_classes, "every COCO class, not only those that matter to a walker");
+    cmd->add_flag("--all-classes", a->all_classes,
+                  "every COCO class, not only those that matter to a walker");
     cmd->callback([a] { run(*a); });
 }
 

@@ -35,22 +35,25 @@ nlohmann::ordered_json stats_json(const eval::ErrorStats& s) {
     return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"max", s.max}};
 }
 
-void plot(const EvalArgs& a, const io::Trajectory& gt, const io::Trajectory& est, const eval::AteResult& ate) {
+void plot(const EvalArgs& a, const io::Trajectory& gt, const io::Trajectory& est,
+          const eval::AteResult& ate) {
     eval::PlotSeries g{"ground truth", {}, 40, 40, 40};
     eval::PlotSeries e{"estimate (aligned)", {}, 30, 30, 220};
     for (const auto& pair : ate.pairs) {
         g.positions.push_back(gt[pair.gt].camera_to_world.translation());
-        e.positions.push_back(ate.alignment.apply(Eigen::Vector3d(est[pair.est].camera_to_world.translation())));
+        e.positions.push_back(
+            ate.alignment.apply(Eigen::Vector3d(est[pair.est].camera_to_world.translation())));
     }
     char title[160];
-    std::snprintf(title, sizeof title, "ATE rmse %.3f m, %zu poses, align %s", ate.stats.rmse, ate.pairs.size(),
-                  a.align.c_str());
+    std::snprintf(title, sizeof title, "ATE rmse %.3f m, %zu poses, align %s", ate.stats.rmse,
+                  ate.pairs.size(), a.align.c_str());
     eval::plot_top_view({g, e}, title, a.plot);
 }
 
 void run_ate(const EvalArgs& a) {
     const io::Trajectory gt = io::read_trajectory(a.gt, io::parse_trajectory_format(a.gt_format), a.gt_times);
-    const io::Trajectory est = io::read_trajectory(a.est, io::parse_trajectory_format(a.est_format), a.est_times);
+    const io::Trajectory est =
+        io::read_trajectory(a.est, io::parse_trajectory_format(a.est_format), a.est_times);
     const eval::AteResult r =
         eval::absolute_trajectory_error(gt, est, {eval::parse_align_mode(a.align.c_str()), a.max_dt});
     nlohmann::ordered_json j = stats_json(r.stats);
@@ -66,7 +69,8 @@ void run_ate(const EvalArgs& a) {
 
 void run_rpe(const EvalArgs& a) {
     const io::Trajectory gt = io::read_trajectory(a.gt, io::parse_trajectory_format(a.gt_format), a.gt_times);
-    const io::Trajectory est = io::read_trajectory(a.est, io::parse_trajectory_format(a.est_format), a.est_times);
+    const io::Trajectory est =
+        io::read_trajectory(a.est, io::parse_trajectory_format(a.est_format), a.est_times);
     eval::RpeOptions o;
     o.align = eval::parse_align_mode(a.align.c_str());
     o.max_dt = a.max_dt;
@@ -101,7 +105,8 @@ void add_eval_command(CLI::App& app) {
     CLI::App* rpe = eval->add_subcommand("rpe", "relative pose error (JSON on stdout)");
     add_common(rpe, *rargs);
     rpe->add_option("--delta", rargs->delta, "pair distance (frames or metres)");
-    rpe->add_option("--delta-unit", rargs->delta_unit, "f (frames) or m (metres)")->check(CLI::IsMember({"f", "m"}));
+    rpe->add_option("--delta-unit", rargs->delta_unit, "f (frames) or m (metres)")
+        ->check(CLI::IsMember({"f", "m"}));
     rpe->callback([rargs] { run_rpe(*rargs); });
 }
 

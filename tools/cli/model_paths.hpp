@@ -12,7 +12,8 @@ namespace blindnav::cli {
 
 inline std::string default_manifest() {
     for (const char* p : {"models/manifest.json", "../models/manifest.json"}) {
-        if (std::filesystem::exists(p)) return p;
+        if (std::filesystem::exists(p))
+            return p;
     }
     return BLINDNAV_SOURCE_DIR "/models/manifest.json";
 }
@@ -23,14 +24,18 @@ inline std::pair<std::string, std::string> resolve_model(const std::string& mode
     namespace fs = std::filesystem;
     if (fs::is_directory(model)) {
         fs::path p = fs::path(model).lexically_normal();
-        if (p.filename().empty()) p = p.parent_path();  // a trailing slash
+        if (p.filename().empty())
+            p = p.parent_path();  // a trailing slash
         return {p.filename().string(), model};
     }
-    for (const std::string& base : {std::string(std::getenv("BLINDNAV_MODELS") ? std::getenv("BLINDNAV_MODELS") : ""), std::string("../shared/models"),
-                                   std::string(BLINDNAV_SOURCE_DIR "/../shared/models")}) {
-        if (!base.empty() && fs::is_directory(fs::path(base) / model)) return {model, (fs::path(base) / model).string()};
+    for (const std::string& base :
+         {std::string(std::getenv("BLINDNAV_MODELS") ? std::getenv("BLINDNAV_MODELS") : ""),
+          std::string("../shared/models"), std::string(BLINDNAV_SOURCE_DIR "/../shared/models")}) {
+        if (!base.empty() && fs::is_directory(fs::path(base) / model))
+            return {model, (fs::path(base) / model).string()};
     }
-    throw Error("model '" + model + "' not found: give its folder, or set BLINDNAV_MODELS to the folder holding it");
+    throw Error("model '" + model +
+                "' not found: give its folder, or set BLINDNAV_MODELS to the folder holding it");
 }
 
 }  // namespace blindnav::cli

@@ -13,8 +13,8 @@
 
 #include "core/camera/camera_settings.hpp"
 #include "core/common/error.hpp"
-#include "core/guidance/cue_policy.hpp"
 #include "core/detect/detector.hpp"
+#include "core/guidance/cue_policy.hpp"
 #include "core/guidance/guide.hpp"
 #include "core/guidance/obstacle_distance.hpp"
 #include "core/io/image_sequence.hpp"
@@ -39,15 +39,19 @@ struct NavigateArgs {
 
 guidance::PoseQuality quality_of(slam::LocalizationState s) {
     switch (s) {
-        case slam::LocalizationState::localized: return guidance::PoseQuality::trusted;
-        case slam::LocalizationState::low_confidence: return guidance::PoseQuality::low_confidence;
-        case slam::LocalizationState::lost: return guidance::PoseQuality::lost;
+        case slam::LocalizationState::localized:
+            return guidance::PoseQuality::trusted;
+        case slam::LocalizationState::low_confidence:
+            return guidance::PoseQuality::low_confidence;
+        case slam::LocalizationState::lost:
+            return guidance::PoseQuality::lost;
     }
     return guidance::PoseQuality::lost;
 }
 
 void run(const NavigateArgs& a) {
-    if (a.detect_every < 1 || a.detect_every > 30) throw Error("--detect-every must be in [1, 30] frames");
+    if (a.detect_every < 1 || a.detect_every > 30)
+        throw Error("--detect-every must be in [1, 30] frames");
     std::unique_ptr<detect::Detector> detector;
     if (a.detector != "none") {
         const auto [name, dir] = resolve_model(a.detector);
@@ -57,36 +61,43 @@ void run(const NavigateArgs& a) {
         detector = std::make_unique<detect::Detector>(detect::find_model(manifest, name), dir, options);
         std::cerr << "navigate: obstacle detector " << name << ", every " << a.detect_every << " frames\n";
     }
-    if (!(a.eye_height > 0.5 && a.eye_height < 2.5)) throw Error("--eye-height must be between 0.5 and 2.5 metres");
+    if (!(a.eye_height > 0.5 && a.eye_height < 2.5))
+        throw Error("--eye-height must be between 0.5 and 2.5 metres");
     const camera::CameraSettings camera_settings = camera::load_camera_settings(a.camera);
     const mapfile::RouteMap route_map = mapfile::load(a.map);
     const data::Map& map = *route_map.map;
     camera::CameraSettings settings = camera_settings;
     settings.orb = route_map.settings.orb;
     place::Vocabulary vocabulary;
-    if (auto it = route_map.extra_sections.find(mapfile::tag(place::kVocabularySection)); it != route_map.extra_sections.end()) {
+    if (auto it = route_map.extra_sections.find(mapfile::tag(place::kVocabularySection));
+        it != route_map.extra_sections.end()) {
         vocabulary = place::Vocabulary::deserialize(it->second, a.map);
     }
     slam::Localizer localizer(settings, map, std::move(vocabulary));
 
     std::string why;
     const auto frame = guidance::ground_frame_from_eye_height(map, a.eye_height, &why);
-    if (!frame) throw Error(a.map + ": cannot find the floor to scale the map (" + why + ")");
+    if (!frame)
+        throw Error(a.map + ": cannot find the floor to scale the map (" + why + ")");
     std::vector<Eigen::Vector2d> ground;
-    for (data::KeyframeId id : map.keyframes_in_order()) ground.push_back(frame->to_ground(map.keyframe(id)->centre()));
+    for (data::KeyframeId id : map.keyframes_in_order())
+        ground.push_back(frame->to_ground(map.keyframe(id)->centre()));
     guidance::Route route(ground);
-    if (a.reverse) route = route.reversed();
+    if (a.reverse)
+        route = route.reversed();
     guidance::GuideOptions options;
     options.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
     guidance::Guide guide(route, *frame, options);
     guidance::CuePolicy cues;
-    std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2 << " turn points, scale "
-              << frame->metres_per_unit() << " m per map unit (eye height " << a.eye_height << " m)\n";
+    std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2
+              << " turn points, scale " << frame->metres_per_unit() << " m per map unit (eye height "
+              << a.eye_height << " m)\n";
 
     std::ofstream events;
     if (!a.events_out.empty()) {
         events.open(a.events_out);
-        if (!events) throw Error(a.events_out + ": cannot write the events file");
+        if (!events)
+            throw Error(a.events_out + ": cannot write the events file");
     }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
     Progress progress("navigate");
@@ -108,12 +119,16 @@ void run(const NavigateArgs& a) {
         if (detector && g.valid && frames % static_cast<std::size_t>(a.detect_every) == 0) {
             for (const auto& d : detector->detect(img->grey)) {
                 const guidance::ImageBox box{d.box.x, d.box.y, d.box.width, d.box.height};
-                const auto e = guidance::estimate_obstacle(*frame, settings.camera, camera_to_world, box, guide.route(), g.route_s);
-                nlohmann::json o{{"class", d.label}, {"score", d.score}, {"box", {d.box.x, d.box.y, d.box.width, d.box.height}}};
+                const auto e = guidance::estimate_obstacle(*frame, settings.camera, camera_to_world, box,
+                                                           guide.route(), g.route_s);
+                nlohmann::json o{{"class", d.label},
+                                 {"score", d.score},
+                                 {"box", {d.box.x, d.box.y, d.box.width, d.box.height}}};
                 if (e) {
                     o["distance_m"] = e->distance_m;
                     o["on_path"] = e->on_path;
-                    if (e->on_path && e->distance_m < a.warn_m && (!warning || e->distance_m < warning->distance_m)) {
+                    if (e->on_path && e->distance_m < a.warn_m &&
+                        (!warning || e->distance_m < warning->distance_m)) {
                         warning = guidance::ObstacleWarning{d.label, e->distance_m};
                     }
                 }
@@ -148,7 +163,8 @@ void run(const NavigateArgs& a) {
         }
         if (cue) {
             ++cue_counts[guidance::to_string(cue->kind)];
-            std::cerr << "navigate: " << img->t << " s: \"" << cue->text << "\" (" << guidance::to_string(cue->kind) << ")\n";
+            std::cerr << "navigate: " << img->t << " s: \"" << cue->text << "\" ("
+                      << guidance::to_string(cue->kind) << ")\n";
             if (events) {
                 nlohmann::ordered_json c;
                 c["type"] = "cue";
@@ -187,7 +203,8 @@ void add_navigate_command(CLI::App& app) {
     cmd->add_option("--detector", a->detector, "obstacle detector: manifest model name or folder, or none");
     cmd->add_option("--warn-distance", a->warn_m, "warn of obstacles on the path nearer than this, metres");
     cmd->add_option("--detect-every", a->detect_every, "run the detector on every N-th frame");
-    cmd->add_option("--method", a->method, "next-step method: heading (default) or paper")->check(CLI::IsMember({"heading", "paper"}));
+    cmd->add_option("--method", a->method, "next-step method: heading (default) or paper")
+        ->check(CLI::IsMember({"heading", "paper"}));
     cmd->add_flag("--reverse", a->reverse, "walk the route backwards");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
     cmd->callback([a] { run(*a); });

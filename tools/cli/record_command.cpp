@@ -30,7 +30,8 @@ struct RecordArgs {
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
     io::Trajectory t;
-    for (const auto& [stamp, pose] : poses) t.push_back({stamp.seconds(), pose});
+    for (const auto& [stamp, pose] : poses)
+        t.push_back({stamp.seconds(), pose});
     return t;
 }
 
@@ -39,7 +40,8 @@ void run(const RecordArgs& a) {
     if (!a.map_out.empty()) {
         // Found out now, not after a long walk.
         const auto dir = std::filesystem::path(a.map_out).parent_path();
-        if (!dir.empty() && !std::filesystem::is_directory(dir)) throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
+        if (!dir.empty() && !std::filesystem::is_directory(dir))
+            throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
     }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
     slam::Recorder recorder(settings, {.sequential = a.sequential});
@@ -50,8 +52,9 @@ void run(const RecordArgs& a) {
     std::string last_note;
     while (auto img = seq->next()) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
-            throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" + std::to_string(img->grey.rows) +
-                        " but " + a.camera + " says " + std::to_string(settings.camera.width()) + "x" +
+            throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" +
+                        std::to_string(img->grey.rows) + " but " + a.camera + " says " +
+                        std::to_string(settings.camera.width()) + "x" +
                         std::to_string(settings.camera.height()));
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
@@ -67,26 +70,33 @@ void run(const RecordArgs& a) {
     }
     recorder.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!a.traj_out.empty()) io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
-    if (!a.kf_traj_out.empty()) io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
+    if (!a.traj_out.empty())
+        io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
+    if (!a.kf_traj_out.empty())
+        io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
     std::uintmax_t map_bytes = 0;
     if (!a.map_out.empty()) {
         if (recorder.map().keyframe_count() < 2) {
-            throw Error("the recording never initialized (no map was built), so " + a.map_out + " was not written");
+            throw Error("the recording never initialized (no map was built), so " + a.map_out +
+                        " was not written");
         }
         recorder.map().drop_unmatched_features();
         const auto vocabulary_start = std::chrono::steady_clock::now();
         const place::Vocabulary vocabulary = place::train_vocabulary(recorder.map());
-        std::cerr << "record: place recognition vocabulary of " << vocabulary.word_count() << " words trained in "
-                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - vocabulary_start).count() << " s\n";
-        mapfile::save(a.map_out, settings, recorder.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
+        std::cerr
+            << "record: place recognition vocabulary of " << vocabulary.word_count() << " words trained in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - vocabulary_start).count()
+            << " s\n";
+        mapfile::save(a.map_out, settings, recorder.map(),
+                      {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
         map_bytes = std::filesystem::file_size(a.map_out);
         std::cerr << "record: map written to " << a.map_out << "\n";
     }
     nlohmann::ordered_json j;
     j["frames"] = frames;
-    j["tracked"] = std::count_if(recorder.frames().begin(), recorder.frames().end(),
-                                 [](const slam::FrameRecord& f) { return f.state == slam::TrackingState::ok; });
+    j["tracked"] =
+        std::count_if(recorder.frames().begin(), recorder.frames().end(),
+                      [](const slam::FrameRecord& f) { return f.state == slam::TrackingState::ok; });
     j["keyframes"] = recorder.map().keyframe_count();
     j["map_points"] = recorder.map().point_count();
     j["loops"] = 0;
@@ -101,12 +111,12 @@ void run(const RecordArgs& a) {
     }
     std::sort(track.begin(), track.end());
     std::sort(extract.begin(), extract.end());
-    std::cerr << "record: tracking median " << (track.empty() ? 0 : track[track.size() / 2]) << " ms/frame (extraction "
-              << (extract.empty() ? 0 : extract[extract.size() / 2]) << "); mapping "
-              << m.keyframes_processed << " keyframes: triangulate " << m.triangulate_ms << " ms, fuse " << m.fuse_ms
-              << " ms, bundle adjustment " << m.bundle_ms << " ms, culling " << m.cull_ms << " ms in total; "
-              << m.points_created << " points created, " << m.points_culled << " culled, " << m.keyframes_culled
-              << " keyframes culled\n";
+    std::cerr << "record: tracking median " << (track.empty() ? 0 : track[track.size() / 2])
+              << " ms/frame (extraction " << (extract.empty() ? 0 : extract[extract.size() / 2])
+              << "); mapping " << m.keyframes_processed << " keyframes: triangulate " << m.triangulate_ms
+              << " ms, fuse " << m.fuse_ms << " ms, bundle adjustment " << m.bundle_ms << " ms, culling "
+              << m.cull_ms << " ms in total; " << m.points_created << " points created, " << m.points_culled
+              << " culled, " << m.keyframes_culled << " keyframes culled\n";
     std::cout << j.dump() << std::endl;
 }
 

@@ -37,20 +37,25 @@ std::filesystem::path executable_dir() {
 std::string find_photos(const SimArgs& a) {
     namespace fs = std::filesystem;
     std::error_code ec;
-    if (a.no_photos) return "";
+    if (a.no_photos)
+        return "";
     if (!a.textures.empty()) {
-        if (!fs::is_directory(a.textures, ec)) throw Error(a.textures + ": --textures is not a folder");
+        if (!fs::is_directory(a.textures, ec))
+            throw Error(a.textures + ": --textures is not a folder");
         return a.textures;
     }
-    if (const char* env = std::getenv("BLINDNAV_PHOTOS"); env != nullptr && fs::is_directory(env, ec)) return env;
+    if (const char* env = std::getenv("BLINDNAV_PHOTOS"); env != nullptr && fs::is_directory(env, ec))
+        return env;
     for (const fs::path& p : {fs::path("../shared/photos"), executable_dir() / "../../../shared/photos"}) {
-        if (fs::is_directory(p, ec)) return fs::weakly_canonical(p, ec).string();
+        if (fs::is_directory(p, ec))
+            return fs::weakly_canonical(p, ec).string();
     }
     return "";
 }
 
 void run(const SimArgs& a) {
-    if (a.out.empty()) throw Error("--out is required");
+    if (a.out.empty())
+        throw Error("--out is required");
     sim::SceneSpec spec;
     if (!a.scene.empty()) {
         spec = sim::load_scene_spec(a.scene);
@@ -61,10 +66,11 @@ void run(const SimArgs& a) {
         spec.ceiling = !a.outdoor;
         spec.seed = a.seed;
     }
-    if (a.seed_given) spec.seed = a.seed;  // a scene file's own seed unless --seed is given
+    if (a.seed_given)
+        spec.seed = a.seed;  // a scene file's own seed unless --seed is given
     const std::string photo_dir = find_photos(a);
-    std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed << ", textures: "
-              << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
+    std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed
+              << ", textures: " << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
     const auto start = std::chrono::steady_clock::now();
     sim::SimCamera cam;
     cam.fps = a.fps;
@@ -75,7 +81,8 @@ void run(const SimArgs& a) {
     nlohmann::ordered_json summary;
     std::size_t frames = 0;
     for (sim::Pass pass : {sim::Pass::record, sim::Pass::navigate}) {
-        if (a.pass != "both" && a.pass != sim::to_string(pass)) continue;
+        if (a.pass != "both" && a.pass != sim::to_string(pass))
+            continue;
         const std::string dir = (std::filesystem::path(a.out) / sim::to_string(pass)).string();
         Progress progress(std::string("sim ") + sim::to_string(pass));
         sim::WriteOptions options;
@@ -97,15 +104,18 @@ void run(const SimArgs& a) {
 
 void add_sim_command(CLI::App& app) {
     auto a = std::make_shared<SimArgs>();
-    CLI::App* cmd = app.add_subcommand("sim", "render synthetic record/navigate walks with exact ground truth");
-    cmd->add_option("--route", a->route, "straight, L, U, square or zigzag")->check(CLI::IsMember(sim::route_names()));
+    CLI::App* cmd =
+        app.add_subcommand("sim", "render synthetic record/navigate walks with exact ground truth");
+    cmd->add_option("--route", a->route, "straight, L, U, square or zigzag")
+        ->check(CLI::IsMember(sim::route_names()));
     cmd->add_option("--scene", a->scene, "scene file (JSON or YAML) instead of --route");
     cmd->add_option("--seed", a->seed, "random seed: the same seed gives the same bytes");
     cmd->add_option("--out", a->out, "output folder (gets record/ and navigate/)")->required();
     cmd->add_flag("--outdoor", a->outdoor, "open square with scattered walls, boxes and posts");
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
-    cmd->add_option("--pass", a->pass, "record, navigate or both")->check(CLI::IsMember({"record", "navigate", "both"}));
+    cmd->add_option("--pass", a->pass, "record, navigate or both")
+        ->check(CLI::IsMember({"record", "navigate", "both"}));
     cmd->add_option("--k1", a->k1, "radial distortion k1 of the rendered camera");
     cmd->add_option("--k2", a->k2, "radial distortion k2 of the rendered camera");
     cmd->add_option("--fps", a->fps, "frame rate")->check(CLI::Range(1.0, 240.0));

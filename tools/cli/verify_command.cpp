@@ -34,13 +34,16 @@ void run(const VerifyArgs& a) {
     const auto load_start = std::chrono::steady_clock::now();
     const mapfile::RouteMap route = mapfile::load(a.map);
     const auto& map = *route.map;
-    if (camera_settings.camera.width() != route.settings.camera.width() || camera_settings.camera.height() != route.settings.camera.height()) {
+    if (camera_settings.camera.width() != route.settings.camera.width() ||
+        camera_settings.camera.height() != route.settings.camera.height()) {
         throw Error(a.camera + ": the camera is " + std::to_string(camera_settings.camera.width()) + "x" +
                     std::to_string(camera_settings.camera.height()) + " but " + a.map + " was recorded at " +
-                    std::to_string(route.settings.camera.width()) + "x" + std::to_string(route.settings.camera.height()));
+                    std::to_string(route.settings.camera.width()) + "x" +
+                    std::to_string(route.settings.camera.height()));
     }
     place::Vocabulary vocabulary;
-    if (auto it = route.extra_sections.find(mapfile::tag(place::kVocabularySection)); it != route.extra_sections.end()) {
+    if (auto it = route.extra_sections.find(mapfile::tag(place::kVocabularySection));
+        it != route.extra_sections.end()) {
         vocabulary = place::Vocabulary::deserialize(it->second, a.map);
     } else {
         std::cerr << "verify: the map has no place recognition vocabulary; training one from it\n";
@@ -49,13 +52,15 @@ void run(const VerifyArgs& a) {
     camera::CameraSettings settings = camera_settings;
     settings.orb = route.settings.orb;
     slam::Localizer localizer(settings, map, std::move(vocabulary));
-    const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
-    std::cerr << "verify: map " << a.map << ": " << map.keyframe_count() << " keyframes, " << map.point_count()
-              << " points, loaded in " << load_s << " s\n";
+    const double load_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
+    std::cerr << "verify: map " << a.map << ": " << map.keyframe_count() << " keyframes, "
+              << map.point_count() << " points, loaded in " << load_s << " s\n";
 
     const auto order = map.keyframes_in_order();
     std::vector<Eigen::Vector3d> centres;
-    for (data::KeyframeId id : order) centres.push_back(map.keyframe(id)->centre());
+    for (data::KeyframeId id : order)
+        centres.push_back(map.keyframe(id)->centre());
     std::vector<bool> covered(order.size(), false);
 
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
@@ -72,65 +77,95 @@ void run(const VerifyArgs& a) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
             throw Error(img->origin + ": image size does not match " + a.camera);
         }
-        if (first_t < 0) first_t = img->t;
+        if (first_t < 0)
+            first_t = img->t;
         const slam::LocalizationResult r = localizer.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
         ms.push_back(r.ms);
         extract_ms.push_back(r.extract_ms);
-        if (r.tried_place_recognition) ++place_queries;
+        if (r.tried_place_recognition)
+            ++place_queries;
         switch (r.state) {
-            case slam::LocalizationState::localized: ++localized; break;
-            case slam::LocalizationState::low_confidence: ++low; break;
-            case slam::LocalizationState::lost: ++lost; break;
+            case slam::LocalizationState::localized:
+                ++localized;
+                break;
+            case slam::LocalizationState::low_confidence:
+                ++low;
+                break;
+            case slam::LocalizationState::lost:
+                ++lost;
+                break;
         }
-        if (r.relocalized) ++relocalizations;
+        if (r.relocalized)
+            ++relocalizations;
         if (r.state == slam::LocalizationState::localized) {
-            if (first_fix < 0) first_fix = img->t - first_t;
-            if (gap_start >= 0) longest_gap_s = std::max(longest_gap_s, img->t - gap_start);
+            if (first_fix < 0)
+                first_fix = img->t - first_t;
+            if (gap_start >= 0)
+                longest_gap_s = std::max(longest_gap_s, img->t - gap_start);
             gap_start = -1;
             const Eigen::Vector3d c = r.world_to_camera.inverse().translation();
             // The route keyframe nearest to the camera is covered (sideways steps still count).
             std::size_t nearest = 0;
             for (std::size_t k = 1; k < centres.size(); ++k) {
-                if ((centres[k] - c).squaredNorm() < (centres[nearest] - c).squaredNorm()) nearest = k;
+                if ((centres[k] - c).squaredNorm() < (centres[nearest] - c).squaredNorm())
+                    nearest = k;
             }
-            if (!centres.empty()) covered[nearest] = true;
+            if (!centres.empty())
+                covered[nearest] = true;
             trajectory.push_back({img->t, r.world_to_camera.inverse()});
         } else if (gap_start < 0 && first_fix >= 0) {
             gap_start = img->t;
         }
         if (r.state != last_state || r.reason != last_reason) {
-            std::cerr << "verify: frame " << frames - 1 << " (" << img->t - first_t << " s) " << slam::to_string(r.state)
-                      << (r.reason.empty() ? "" : ": " + r.reason) << "\n";
+            std::cerr << "verify: frame " << frames - 1 << " (" << img->t - first_t << " s) "
+                      << slam::to_string(r.state) << (r.reason.empty() ? "" : ": " + r.reason) << "\n";
             last_state = r.state;
             last_reason = r.reason;
         }
         progress.update(frames, std::max(frames, seq->size()));
     }
-    if (gap_start >= 0) longest_gap_s = std::max(longest_gap_s, seq->size() > 0 ? (first_t + static_cast<double>(frames) / settings.fps) - gap_start : 0.0);
+    if (gap_start >= 0)
+        longest_gap_s = std::max(
+            longest_gap_s,
+            seq->size() > 0 ? (first_t + static_cast<double>(frames) / settings.fps) - gap_start : 0.0);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!a.traj_out.empty()) io::write_tum(a.traj_out, trajectory);
-    const double coverage = order.empty() ? 0 : static_cast<double>(std::count(covered.begin(), covered.end(), true)) / static_cast<double>(order.size());
+    if (!a.traj_out.empty())
+        io::write_tum(a.traj_out, trajectory);
+    const double coverage = order.empty()
+                                ? 0
+                                : static_cast<double>(std::count(covered.begin(), covered.end(), true)) /
+                                      static_cast<double>(order.size());
     std::sort(ms.begin(), ms.end());
     std::sort(extract_ms.begin(), extract_ms.end());
-    std::cerr << "verify: median " << (ms.empty() ? 0 : ms[ms.size() / 2]) << " ms per frame, of which extraction "
-              << (extract_ms.empty() ? 0 : extract_ms[extract_ms.size() / 2]) << " ms; place recognition tried on " << place_queries
-              << " frames\n";
+    std::cerr << "verify: median " << (ms.empty() ? 0 : ms[ms.size() / 2])
+              << " ms per frame, of which extraction "
+              << (extract_ms.empty() ? 0 : extract_ms[extract_ms.size() / 2])
+              << " ms; place recognition tried on " << place_queries << " frames\n";
 
     // The verdict, in words a helper can act on.
     std::vector<std::string> problems;
     const double share = frames == 0 ? 0 : static_cast<double>(localized) / static_cast<double>(frames);
-    if (first_fix < 0) problems.push_back("the walk was never localized in this map");
-    if (first_fix > 2.0) problems.push_back("the first position fix took " + std::to_string(first_fix) + " s");
-    if (share < 0.9) problems.push_back("only " + std::to_string(static_cast<int>(100 * share)) + " % of frames were localized");
-    if (coverage < 0.9) problems.push_back("only " + std::to_string(static_cast<int>(100 * coverage)) + " % of the route was localized along");
-    if (longest_gap_s > 2.0) problems.push_back("the position was unsure for " + std::to_string(longest_gap_s) + " s in one stretch");
+    if (first_fix < 0)
+        problems.push_back("the walk was never localized in this map");
+    if (first_fix > 2.0)
+        problems.push_back("the first position fix took " + std::to_string(first_fix) + " s");
+    if (share < 0.9)
+        problems.push_back("only " + std::to_string(static_cast<int>(100 * share)) +
+                           " % of frames were localized");
+    if (coverage < 0.9)
+        problems.push_back("only " + std::to_string(static_cast<int>(100 * coverage)) +
+                           " % of the route was localized along");
+    if (longest_gap_s > 2.0)
+        problems.push_back("the position was unsure for " + std::to_string(longest_gap_s) +
+                           " s in one stretch");
     if (problems.empty()) {
-        std::cerr << "verify: the map is usable: localized on " << static_cast<int>(100 * share) << " % of frames along "
-                  << static_cast<int>(100 * coverage) << " % of the route\n";
+        std::cerr << "verify: the map is usable: localized on " << static_cast<int>(100 * share)
+                  << " % of frames along " << static_cast<int>(100 * coverage) << " % of the route\n";
     } else {
         std::cerr << "verify: the map is NOT good enough for guidance:\n";
-        for (const auto& p : problems) std::cerr << "  - " << p << "\n";
+        for (const auto& p : problems)
+            std::cerr << "  - " << p << "\n";
         if (first_fix < 0) {
             std::cerr << "  check that the walk is on this map's route; if it is, record the route again\n";
         } else {
