@@ -42,6 +42,7 @@ find_package(ZLIB REQUIRED)  # crc32 of map files (zlib1g-dev, already under Ope
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(core)
+add_subdirectory(drivers)
 add_subdirectory(tools)
 
 if(BLINDNAV_BUILD_TESTS)

@@ -28,7 +28,9 @@ int priority_of(CueKind k) {
 }
 
 Cue make(CueKind kind, double t, std::string text, std::string earcon, std::string haptic) {
-    return Cue{kind, t, std::move(text), priority_of(kind), std::move(earcon), std::move(haptic)};
+    // The side a cue points to is the side its vibration is on.
+    const double pan = haptic.rfind("left", 0) == 0 ? -1.0 : haptic.rfind("right", 0) == 0 ? 1.0 : 0.0;
+    return Cue{kind, t, std::move(text), priority_of(kind), std::move(earcon), std::move(haptic), pan};
 }
 
 std::string metres(double m) {

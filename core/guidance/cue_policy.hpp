@@ -21,6 +21,7 @@ struct Cue {
     int priority = 0;    // 0 most urgent
     std::string earcon;  // sound id for the audio driver
     std::string haptic;  // vibration pattern id for the haptic driver
+    double pan = 0;      // where the sound comes from: -1 left, 0 centre, +1 right (the way to go)
 };
 
 struct ObstacleWarning {

@@ -13,8 +13,7 @@
 #include "core/common/error.hpp"
 #include "core/io/image_sequence.hpp"
 #include "core/io/trajectory_io.hpp"
-#include "core/mapfile/map_file.hpp"
-#include "core/place/map_places.hpp"
+#include "core/session/recording.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/progress.hpp"
@@ -76,20 +75,10 @@ void run(const RecordArgs& a) {
         io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
     std::uintmax_t map_bytes = 0;
     if (!a.map_out.empty()) {
-        if (recorder.map().keyframe_count() < 2) {
-            throw Error("the recording never initialized (no map was built), so " + a.map_out +
-                        " was not written");
-        }
-        recorder.map().drop_unmatched_features();
-        const auto vocabulary_start = std::chrono::steady_clock::now();
-        const place::Vocabulary vocabulary = place::train_vocabulary(recorder.map());
-        std::cerr
-            << "record: place recognition vocabulary of " << vocabulary.word_count() << " words trained in "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - vocabulary_start).count()
-            << " s\n";
-        mapfile::save(a.map_out, settings, recorder.map(),
-                      {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
-        map_bytes = std::filesystem::file_size(a.map_out);
+        const session::SavedMap saved = session::save_recording(recorder, settings, a.map_out);
+        std::cerr << "record: place recognition vocabulary of " << saved.words << " words trained in "
+                  << saved.vocabulary_seconds << " s\n";
+        map_bytes = saved.bytes;
         std::cerr << "record: map written to " << a.map_out << "\n";
     }
     nlohmann::ordered_json j;

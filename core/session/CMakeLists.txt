@@ -1,0 +1,3 @@
+add_library(blindnav_session route_session.cpp navigation_session.cpp events.cpp verification.cpp recording.cpp)
+target_link_libraries(blindnav_session
+  PUBLIC blindnav_slam blindnav_guidance blindnav_mapfile blindnav_place blindnav_camera nlohmann_json::nlohmann_json)

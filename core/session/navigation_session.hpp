@@ -1,0 +1,78 @@
+#pragma once
+// The blind user's walk, one frame at a time: localization in the stored map, guidance along the
+// route, obstacle placement, and the cue policy's choice of what to say. The offline `navigate`
+// command and the daemon's guidance stage run exactly this.
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "core/guidance/cue_policy.hpp"
+#include "core/guidance/guide.hpp"
+#include "core/guidance/obstacle_distance.hpp"
+#include "core/session/route_session.hpp"
+#include "core/slam/localizer.hpp"
+
+namespace blindnav::session {
+
+// A detector's output, already filtered to what matters to a walker (no dependency on the detector).
+struct DetectedObject {
+    std::string label;
+    float score = 0;
+    guidance::ImageBox box;
+};
+
+struct ObstacleReport {
+    DetectedObject object;
+    std::optional<guidance::ObstacleEstimate> estimate;  // nothing: its foot is not on the floor in view
+};
+
+struct NavigationOptions {
+    guidance::GuideOptions guide;
+    guidance::CuePolicyOptions cues;
+    double warn_distance_m = 2.5;  // obstacles on the path nearer than this are announced
+};
+
+struct NavigationStep {
+    double t = 0;
+    slam::LocalizationResult localization;
+    guidance::PoseQuality quality = guidance::PoseQuality::lost;
+    Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();  // map frame; valid unless lost
+    guidance::Guidance guidance;
+    std::vector<ObstacleReport> obstacles;  // only on frames given detections
+    std::optional<guidance::Cue> cue;
+};
+
+guidance::PoseQuality quality_of(slam::LocalizationState state);
+
+class NavigationSession {
+  public:
+    // `map` must outlive the session.
+    NavigationSession(const LoadedMap& map, RouteGeometry geometry, NavigationOptions options = {});
+
+    // One camera frame at time t (seconds). `detections`, when given, were found in the frame taken
+    // at `detections_t` (<= t: the detector runs behind tracking); they are placed with the pose the
+    // camera had then, so a late detection is not misplaced by the user's motion since.
+    NavigationStep step(const cv::Mat& grey, double t, const std::vector<DetectedObject>* detections = nullptr,
+                        double detections_t = 0);
+
+    std::optional<guidance::Cue> repeat_last() const { return cues_.repeat_last(); }
+    const guidance::Guide& guide() const { return guide_; }
+    const guidance::GroundFrame& ground() const { return guide_.frame(); }
+
+  private:
+    std::optional<Eigen::Isometry3d> pose_at(double t) const;
+
+    const LoadedMap& map_;
+    NavigationOptions options_;
+    slam::Localizer localizer_;
+    guidance::Guide guide_;
+    guidance::CuePolicy cues_;
+    std::deque<std::pair<double, Eigen::Isometry3d>> recent_poses_;  // trusted poses of the last second
+};
+
+}  // namespace blindnav::session

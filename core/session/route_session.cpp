@@ -1,0 +1,50 @@
+#include "core/session/route_session.hpp"
+
+#include <chrono>
+#include <vector>
+
+#include "core/common/error.hpp"
+#include "core/place/map_places.hpp"
+
+namespace blindnav::session {
+
+std::unique_ptr<LoadedMap> load_map(const std::string& map_path, const camera::CameraSettings& camera) {
+    const auto start = std::chrono::steady_clock::now();
+    auto loaded = std::make_unique<LoadedMap>();
+    loaded->file = mapfile::load(map_path);
+    const auto& recorded = loaded->file.settings.camera;
+    if (camera.camera.width() != recorded.width() || camera.camera.height() != recorded.height()) {
+        throw Error(map_path + ": recorded at " + std::to_string(recorded.width()) + "x" +
+                    std::to_string(recorded.height()) + " but the camera is " +
+                    std::to_string(camera.camera.width()) + "x" + std::to_string(camera.camera.height()));
+    }
+    // Features must be extracted as in the recording; the calibration is this camera's.
+    loaded->settings = camera;
+    loaded->settings.orb = loaded->file.settings.orb;
+    if (auto it = loaded->file.extra_sections.find(mapfile::tag(place::kVocabularySection));
+        it != loaded->file.extra_sections.end()) {
+        loaded->vocabulary = place::Vocabulary::deserialize(it->second, map_path);
+    }
+    loaded->load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return loaded;
+}
+
+RouteGeometry route_geometry(const data::Map& map, double eye_height_m, bool reverse,
+                             const std::string& origin) {
+    if (!(eye_height_m > 0.5 && eye_height_m < 2.5))
+        throw Error("the eye height must be between 0.5 and 2.5 metres (it is " + std::to_string(eye_height_m) +
+                    ")");
+    std::string why;
+    auto frame = guidance::ground_frame_from_eye_height(map, eye_height_m, &why);
+    if (!frame)
+        throw Error(origin + ": cannot find the floor to scale the map (" + why + ")");
+    std::vector<Eigen::Vector2d> ground;
+    for (data::KeyframeId id : map.keyframes_in_order())
+        ground.push_back(frame->to_ground(map.keyframe(id)->centre()));
+    guidance::Route route(ground);
+    if (reverse)
+        route = route.reversed();
+    return {*frame, std::move(route)};
+}
+
+}  // namespace blindnav::session

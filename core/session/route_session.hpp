@@ -1,0 +1,38 @@
+#pragma once
+// A stored route made ready for a walk: the map file loaded and checked against the camera, its
+// place-recognition vocabulary, the floor (which fixes "up" and the metric scale) and the route in
+// the ground plane. One place for what `verify`, `navigate` and the daemon all need first.
+
+#include <memory>
+#include <string>
+
+#include "core/camera/camera_settings.hpp"
+#include "core/guidance/ground_frame.hpp"
+#include "core/guidance/route.hpp"
+#include "core/mapfile/map_file.hpp"
+#include "core/place/vocabulary.hpp"
+
+namespace blindnav::session {
+
+struct LoadedMap {
+    mapfile::RouteMap file;           // owns the map
+    camera::CameraSettings settings;  // the given camera's calibration with the map's ORB settings
+    place::Vocabulary vocabulary;     // empty when the map has none (the localizer trains one)
+    double load_seconds = 0;
+};
+
+// Loads and validates `map_path`; the camera must have the map's image size. Throws blindnav::Error
+// with a message for the user (names the file and what is wrong).
+std::unique_ptr<LoadedMap> load_map(const std::string& map_path, const camera::CameraSettings& camera);
+
+struct RouteGeometry {
+    guidance::GroundFrame frame;  // map -> ground plane, metres
+    guidance::Route route;        // in recording order, or reversed
+};
+
+// The floor and the route of a loaded map, scaled from the user's eye height. Throws blindnav::Error
+// when the floor cannot be found or the eye height is implausible.
+RouteGeometry route_geometry(const data::Map& map, double eye_height_m, bool reverse,
+                             const std::string& origin);
+
+}  // namespace blindnav::session

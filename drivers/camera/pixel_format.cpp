@@ -1,0 +1,98 @@
+#include "drivers/camera/pixel_format.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/common/error.hpp"
+
+namespace blindnav::drivers {
+namespace {
+
+constexpr std::uint32_t fourcc(char a, char b, char c, char d) {
+    return static_cast<std::uint32_t>(a) | (static_cast<std::uint32_t>(b) << 8) |
+           (static_cast<std::uint32_t>(c) << 16) | (static_cast<std::uint32_t>(d) << 24);
+}
+
+}  // namespace
+
+const char* to_string(PixelFormat format) {
+    switch (format) {
+        case PixelFormat::grey:
+            return "GREY";
+        case PixelFormat::yuyv:
+            return "YUYV";
+        case PixelFormat::mjpeg:
+            return "MJPG";
+    }
+    return "?";
+}
+
+std::uint32_t fourcc_of(PixelFormat format) {
+    switch (format) {
+        case PixelFormat::grey:
+            return fourcc('G', 'R', 'E', 'Y');
+        case PixelFormat::yuyv:
+            return fourcc('Y', 'U', 'Y', 'V');
+        case PixelFormat::mjpeg:
+            return fourcc('M', 'J', 'P', 'G');
+    }
+    return 0;
+}
+
+bool pixel_format_from_fourcc(std::uint32_t code, PixelFormat* format) {
+    for (PixelFormat f : {PixelFormat::grey, PixelFormat::yuyv, PixelFormat::mjpeg}) {
+        if (fourcc_of(f) == code) {
+            *format = f;
+            return true;
+        }
+    }
+    return false;
+}
+
+cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes, int width, int height,
+                std::size_t stride) {
+    if (width <= 0 || height <= 0)
+        throw Error("camera buffer: bad size " + std::to_string(width) + "x" + std::to_string(height));
+    const auto w = static_cast<std::size_t>(width);
+    const auto h = static_cast<std::size_t>(height);
+    cv::Mat grey(height, width, CV_8UC1);
+    switch (format) {
+        case PixelFormat::grey:
+        case PixelFormat::yuyv: {
+            const std::size_t bytes_per_pixel = format == PixelFormat::grey ? 1 : 2;
+            const std::size_t row = w * bytes_per_pixel;
+            if (stride < row || bytes < stride * (h - 1) + row) {
+                throw Error(std::string("camera buffer: ") + to_string(format) + " " + std::to_string(width) + "x" +
+                            std::to_string(height) + " needs " + std::to_string(stride * (h - 1) + row) +
+                            " bytes, got " + std::to_string(bytes));
+            }
+            for (std::size_t y = 0; y < h; ++y) {
+                const std::uint8_t* src = data + y * stride;
+                std::uint8_t* dst = grey.ptr<std::uint8_t>(static_cast<int>(y));
+                if (bytes_per_pixel == 1) {
+                    std::copy(src, src + w, dst);
+                } else {
+                    for (std::size_t x = 0; x < w; ++x)
+                        dst[x] = src[2 * x];  // Y0 U Y1 V: luma is every other byte
+                }
+            }
+            return grey;
+        }
+        case PixelFormat::mjpeg: {
+            if (bytes == 0)
+                throw Error("camera buffer: empty JPEG frame");
+            const cv::Mat encoded(1, static_cast<int>(bytes), CV_8UC1, const_cast<std::uint8_t*>(data));
+            cv::Mat decoded = cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
+            if (decoded.empty())
+                throw Error("camera buffer: a JPEG frame does not decode");
+            if (decoded.cols != width || decoded.rows != height) {
+                throw Error("camera buffer: JPEG frame is " + std::to_string(decoded.cols) + "x" +
+                            std::to_string(decoded.rows) + ", expected " + std::to_string(width) + "x" +
+                            std::to_string(height));
+            }
+            return decoded;
+        }
+    }
+    throw Error("camera buffer: unknown pixel format");
+}
+
+}  // namespace blindnav::drivers
