@@ -43,6 +43,7 @@ include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(core)
 add_subdirectory(drivers)
+add_subdirectory(daemon)
 add_subdirectory(tools)
 
 if(BLINDNAV_BUILD_TESTS)

@@ -45,6 +45,21 @@ void AudioPlayer::run() {
         std::lock_guard lock(history_mutex_);
         history_.push_back(record);
     };
+    Sound next;  // one sound waiting for the current one to end
+    bool has_next = false;
+    std::chrono::steady_clock::time_point next_since{};
+    const auto begin = [&](Sound&& sound) {
+        current = std::move(sound);
+        has_current = true;
+        position = 0;
+        step = static_cast<double>(current.clip.sample_rate) / rate;
+        // Equal-power panning.
+        const double angle = (std::clamp(current.pan, -1.0, 1.0) + 1) * std::numbers::pi / 4;
+        gain_left = std::min(1.0f, static_cast<float>(options_.volume * std::cos(angle) * std::numbers::sqrt2));
+        gain_right = std::min(1.0f, static_cast<float>(options_.volume * std::sin(angle) * std::numbers::sqrt2));
+        record = {current.label, written_.load(std::memory_order_relaxed), 0, false};
+        playing_.store(true, std::memory_order_release);
+    };
     const auto start = std::chrono::steady_clock::now();
     while (!stop_.load(std::memory_order_acquire)) {
         // The most urgent newcomer (the newest among equals) competes with what is playing.
@@ -61,21 +76,22 @@ void AudioPlayer::run() {
             has_best = true;
         }
         if (has_best) {
-            if (!has_current || best.priority <= current.priority) {
+            if (!has_current || best.priority < current.priority) {
                 if (has_current)
                     finish(true);
-                current = std::move(best);
-                has_current = true;
-                position = 0;
-                step = static_cast<double>(current.clip.sample_rate) / rate;
-                // Equal-power panning.
-                const double angle = (std::clamp(current.pan, -1.0, 1.0) + 1) * std::numbers::pi / 4;
-                gain_left = static_cast<float>(options_.volume * std::cos(angle) * std::numbers::sqrt2);
-                gain_right = static_cast<float>(options_.volume * std::sin(angle) * std::numbers::sqrt2);
-                gain_left = std::min(gain_left, 1.0f);
-                gain_right = std::min(gain_right, 1.0f);
-                record = {current.label, written_.load(std::memory_order_relaxed), 0, false};
-                playing_.store(true, std::memory_order_release);
+                begin(std::move(best));
+                if (has_next && next.priority > current.priority) {
+                    has_next = false;  // less urgent than what now plays: stale by the time it could
+                    dropped_.fetch_add(1, std::memory_order_relaxed);
+                }
+            } else if (best.priority == current.priority) {
+                // As urgent as what plays: said right after it (one waits at most; a newer one
+                // replaces it), not over it.
+                if (has_next)
+                    dropped_.fetch_add(1, std::memory_order_relaxed);
+                next = std::move(best);
+                has_next = true;
+                next_since = std::chrono::steady_clock::now();
             } else {
                 dropped_.fetch_add(1, std::memory_order_relaxed);
             }
@@ -102,7 +118,14 @@ void AudioPlayer::run() {
             if (has_current && static_cast<std::size_t>(position) >= current.clip.samples.size()) {
                 finish(false);
                 has_current = false;
-                playing_.store(false, std::memory_order_release);
+                if (has_next) {
+                    has_next = false;
+                    if (std::chrono::steady_clock::now() - next_since < std::chrono::duration<double>(options_.max_wait_s))
+                        begin(std::move(next));
+                    else
+                        dropped_.fetch_add(1, std::memory_order_relaxed);
+                }
+                playing_.store(has_current, std::memory_order_release);
             }
         }
         if (failed_.load(std::memory_order_relaxed) && has_current) {

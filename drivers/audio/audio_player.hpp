@@ -1,8 +1,10 @@
 #pragma once
 // The earpiece's one voice. A cue (earcon + prompt) is handed over without blocking the caller; the
 // player's own thread streams it in short periods, panned toward the side the user should go. A
-// more urgent (or equally urgent, newer) cue cuts the one playing; a less urgent one arriving while
-// another plays is dropped, never queued: stale directions are worse than none.
+// more urgent cue cuts the one playing; a less urgent one arriving while
+// another plays is dropped; one as urgent waits for it to end (one at most, for at most
+// `max_wait_s`), so that "route saved" is not cut by "stopped". Nothing piles up: stale directions
+// are worse than none.
 
 #include <atomic>
 #include <cstdint>
@@ -33,7 +35,8 @@ struct PlayedSound {  // for logs and tests
 struct AudioPlayerOptions {
     double period_s = 0.01;
     double volume = 0.9;
-    double lead_s = 0.04;  // how far ahead of the clock samples are written
+    double lead_s = 0.04;     // how far ahead of the clock samples are written
+    double max_wait_s = 2.0;  // an equally urgent sound waits this long at most
 };
 
 class AudioPlayer {

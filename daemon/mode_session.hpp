@@ -1,0 +1,64 @@
+#pragma once
+// What each mode does with a frame. The pipeline thread owns one session at a time and feeds it
+// every frame it takes; a session says what to announce. Ending a session (mode change, stop,
+// shutdown) is where a recording is saved and a verification gives its verdict.
+
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "core/camera/camera_settings.hpp"
+#include "core/session/navigation_session.hpp"
+#include "core/session/route_session.hpp"
+#include "core/session/verification.hpp"
+#include "core/slam/recorder.hpp"
+#include "daemon/announcement.hpp"
+#include "daemon/config.hpp"
+#include "daemon/map_store.hpp"
+
+namespace blindnav::daemon {
+
+struct DetectionBatch {
+    double t = 0;  // of the frame they were found in
+    std::vector<session::DetectedObject> objects;
+};
+
+class ModeSession {
+  public:
+    virtual ~ModeSession() = default;
+    virtual const char* mode() const = 0;
+    // One frame; what to announce now, if anything. `events` gets JSON lines when non-null.
+    virtual std::optional<Announcement> process(const cv::Mat& grey, double t, const DetectionBatch* detections,
+                                                std::ostream* events) = 0;
+    // The mode ends: what to announce about it (saved map, verdict).
+    virtual std::optional<Announcement> finish() = 0;
+    virtual std::optional<Announcement> repeat_last() const { return std::nullopt; }
+    // A short spoken status ("navigating route 1, 12 metres to go").
+    virtual std::string status() const = 0;
+    virtual nlohmann::json status_json() const = 0;
+    virtual bool wants_detections() const { return false; }
+    std::size_t frames() const { return frames_; }
+
+  protected:
+    std::size_t frames_ = 0;
+};
+
+// Record: builds a map of the helper's walk; saved into the store when the mode ends.
+std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& camera, MapStore& store,
+                                                 std::string name, const GuidanceConfig& guidance);
+// Verify and navigate: localize in a stored map (throws blindnav::Error for a bad map).
+std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,
+                                                 const std::string& name);
+std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera, const MapStore& store,
+                                                   const std::string& name, const GuidanceConfig& guidance,
+                                                   bool reverse, bool with_detector);
+
+// Map names are spoken: "route-3" is said "route 3".
+std::string spoken_name(const std::string& map_name);
+
+}  // namespace blindnav::daemon
