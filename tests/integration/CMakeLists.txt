@@ -24,3 +24,8 @@ target_compile_definitions(test_detector_models PRIVATE BLINDNAV_MANIFEST="${CMA
 blindnav_test(test_cli_detect integration SOURCES test_cli_detect.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_detect PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_detect blindnav)
+blindnav_test(test_daemon_e2e integration WHOLE SOURCES test_daemon_e2e.cpp
+              LIBS blindnav_button_drivers blindnav_mapfile nlohmann_json::nlohmann_json)
+target_compile_definitions(test_daemon_e2e PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>"
+                           BLINDNAVD_EXE="$<TARGET_FILE:blindnavd>")
+add_dependencies(test_daemon_e2e blindnav blindnavd)
