@@ -51,3 +51,14 @@ if(BLINDNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# Installation on the glasses (a Debian image): binaries, the daemon's config, the systemd unit,
+# the udev rules, the system user and the detector manifest (weights are fetched separately).
+include(GNUInstallDirs)
+install(TARGETS blindnavd blindnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/blindnavd.yaml DESTINATION /etc/blindnav)
+install(FILES systemd/blindnavd.service systemd/blindnav-usb@.service DESTINATION lib/systemd/system)
+install(FILES systemd/70-blindnav.rules DESTINATION lib/udev/rules.d)
+install(FILES systemd/blindnav.sysusers DESTINATION lib/sysusers.d RENAME blindnav.conf)
+install(FILES models/manifest.json DESTINATION ${CMAKE_INSTALL_DATADIR}/blindnav/models)
+install(PROGRAMS models/fetch_model.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/blindnav/models)

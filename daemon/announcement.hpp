@@ -16,7 +16,7 @@ struct Announcement {
     std::string earcon, haptic;
     int priority = 5;
     double pan = 0;
-    double t = 0;  // the frame's time, when it comes from one
+    double t = 0;                                      // the frame's time, when it comes from one
     std::chrono::steady_clock::time_point captured{};  // when its frame was captured (latency)
 };
 

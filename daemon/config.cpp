@@ -49,14 +49,15 @@ class Reader {
                double* out) const {
         get(node, key, name, out);
         if (!(*out >= lo && *out <= hi))
-            fail(join(key, name), "must be between " + number(lo) + " and " + number(hi) + " (is " + number(*out) + ")");
+            fail(join(key, name),
+                 "must be between " + number(lo) + " and " + number(hi) + " (is " + number(*out) + ")");
     }
     void range(const YAML::Node& node, const std::string& key, const std::string& name, int lo, int hi,
                int* out) const {
         get(node, key, name, out);
         if (*out < lo || *out > hi)
             fail(join(key, name), "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
-                                       " (is " + std::to_string(*out) + ")");
+                                      " (is " + std::to_string(*out) + ")");
     }
     void one_of(const YAML::Node& node, const std::string& key, const std::string& name,
                 const std::set<std::string>& allowed, std::string* out) const {
@@ -68,7 +69,8 @@ class Reader {
             fail(join(key, name), "must be one of " + list + " (is '" + *out + "')");
         }
     }
-    void path(const YAML::Node& node, const std::string& key, const std::string& name, std::string* out) const {
+    void path(const YAML::Node& node, const std::string& key, const std::string& name,
+              std::string* out) const {
         get(node, key, name, out);
         if (!out->empty() && std::filesystem::path(*out).is_relative())
             *out = (std::filesystem::path(base_) / *out).lexically_normal().string();
@@ -89,8 +91,8 @@ class Reader {
 }  // namespace
 
 const std::vector<std::string>& known_actions() {
-    static const std::vector<std::string> actions{"next_mode", "stop", "repeat", "status", "next_map", "reverse",
-                                                  "record", "verify", "navigate", "idle"};
+    static const std::vector<std::string> actions{"next_mode", "stop",   "repeat", "status",   "next_map",
+                                                  "reverse",   "record", "verify", "navigate", "idle"};
     return actions;
 }
 
@@ -104,8 +106,9 @@ DaemonConfig parse_config(const std::string& text, const std::string& origin, co
     const Reader r(origin, base_dir);
     if (!root || root.IsNull())
         r.fail("(top)", "the file is empty");
-    r.only(root, "", {"camera", "maps", "audio", "haptics", "buttons", "guidance", "detector", "state_file",
-                      "control_socket", "events_out"});
+    r.only(root, "",
+           {"camera", "maps", "audio", "haptics", "buttons", "guidance", "detector", "state_file",
+            "control_socket", "events_out"});
     DaemonConfig c;
 
     const YAML::Node cam = root["camera"];
@@ -128,7 +131,8 @@ DaemonConfig parse_config(const std::string& text, const std::string& origin, co
     r.get(maps, "maps", "usb_folder", &c.maps.usb_folder);
     r.get(maps, "maps", "max_map_bytes", &c.maps.max_map_bytes);
     r.range(maps, "maps", "usb_poll_s", 0.1, 60.0, &c.maps.usb_poll_s);
-    if (c.maps.usb_folder.empty() || c.maps.usb_folder.find('/') != std::string::npos || c.maps.usb_folder == "..")
+    if (c.maps.usb_folder.empty() || c.maps.usb_folder.find('/') != std::string::npos ||
+        c.maps.usb_folder == "..")
         r.fail("maps.usb_folder", "must be a plain folder name");
     if (c.maps.max_map_bytes < 1024 || c.maps.max_map_bytes > (1ull << 32))
         r.fail("maps.max_map_bytes", "must be between 1 KiB and 4 GiB");
@@ -152,8 +156,8 @@ DaemonConfig parse_config(const std::string& text, const std::string& origin, co
         r.fail("haptics.lines", "needs two GPIO line numbers: left motor, right motor");
 
     const YAML::Node btn = root["buttons"];
-    r.only(btn, "buttons", {"backend", "vendor_id", "product_id", "layout", "actions", "long_press_s",
-                            "double_press_s"});
+    r.only(btn, "buttons",
+           {"backend", "vendor_id", "product_id", "layout", "actions", "long_press_s", "double_press_s"});
     r.one_of(btn, "buttons", "backend", {"hid", "none"}, &c.buttons.backend);
     int vid = 0, pid = 0;
     r.range(btn, "buttons", "vendor_id", 0, 0xffff, &vid);

@@ -13,10 +13,10 @@ namespace blindnav::daemon {
 struct CameraConfig {
     std::string source = "v4l2";  // v4l2 | replay
     std::string device = "/dev/video0";
-    std::string calibration;      // camera YAML (ORB-SLAM or OpenCV form); required
-    std::string replay;           // sequence for source: replay (may be set later by the control socket)
-    bool real_time = true;        // replay paced by its timestamps; false: as fast as it is consumed
-    double retry_s = 2.0;         // reopen a vanished camera this often
+    std::string calibration;  // camera YAML (ORB-SLAM or OpenCV form); required
+    std::string replay;       // sequence for source: replay (may be set later by the control socket)
+    bool real_time = true;    // replay paced by its timestamps; false: as fast as it is consumed
+    double retry_s = 2.0;     // reopen a vanished camera this often
 };
 
 struct MapsConfig {
@@ -39,7 +39,7 @@ struct AudioConfig {
 struct HapticsConfig {
     std::string backend = "none";  // gpio | in_process | none
     std::string chip = "gpiochip0";
-    std::vector<unsigned> lines;   // GPIO offsets: left motor, right motor
+    std::vector<unsigned> lines;  // GPIO offsets: left motor, right motor
     double max_on_s = 0.5;
 };
 
@@ -50,8 +50,8 @@ struct ButtonsConfig {
         std::size_t byte = 0;
         std::uint8_t mask = 1;
     };
-    std::map<std::string, Bit> layout;                                      // button -> report bit
-    std::map<std::string, std::map<std::string, std::string>> actions;     // button -> gesture -> action
+    std::map<std::string, Bit> layout;                                  // button -> report bit
+    std::map<std::string, std::map<std::string, std::string>> actions;  // button -> gesture -> action
     double long_press_s = 0.8, double_press_s = 0.35;
 };
 
@@ -89,6 +89,7 @@ const std::vector<std::string>& known_actions();
 // Throws blindnav::Error ("FILE: key: problem") on a missing file, bad YAML, unknown key, or a
 // value out of range. Relative paths in the file are taken relative to the file's folder.
 DaemonConfig load_config(const std::string& path);
-DaemonConfig parse_config(const std::string& yaml_text, const std::string& origin, const std::string& base_dir);
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& origin,
+                          const std::string& base_dir);
 
 }  // namespace blindnav::daemon

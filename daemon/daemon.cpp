@@ -29,10 +29,18 @@ std::int64_t now_ms() {
 const std::vector<std::string> kModeCycle{"idle", "navigate", "verify", "record"};
 
 // The prompts every walk needs, synthesized at start so that the first cues are not late.
-const std::vector<std::string> kWarmPrompts{
-    "Finding position. Wait.", "Position lost. Stop and wait.", "Position found", "Off route, go left",
-    "Off route, go right",     "Back on route",                "Turn left",      "Turn right",
-    "Bear left",               "Bear right",                   "Turn around",    "You have arrived"};
+const std::vector<std::string> kWarmPrompts{"Finding position. Wait.",
+                                            "Position lost. Stop and wait.",
+                                            "Position found",
+                                            "Off route, go left",
+                                            "Off route, go right",
+                                            "Back on route",
+                                            "Turn left",
+                                            "Turn right",
+                                            "Bear left",
+                                            "Bear right",
+                                            "Turn around",
+                                            "You have arrived"};
 
 }  // namespace
 
@@ -56,7 +64,8 @@ Daemon::Daemon(DaemonConfig config, std::ostream& log)
     alsa.sample_rate = speech_->sample_rate();
     alsa.extra_config = config_.audio.alsa_config;
     pcm_ = std::make_unique<drivers::AlsaOutput>(alsa);
-    audio_ = std::make_unique<drivers::AudioPlayer>(*pcm_, drivers::AudioPlayerOptions{.volume = config_.audio.volume});
+    audio_ = std::make_unique<drivers::AudioPlayer>(
+        *pcm_, drivers::AudioPlayerOptions{.volume = config_.audio.volume});
     if (config_.haptics.backend == "gpio") {
         lines_ = std::make_unique<drivers::GpiodLines>(config_.haptics.chip, config_.haptics.lines);
     } else if (config_.haptics.backend == "in_process") {
@@ -65,7 +74,8 @@ Daemon::Daemon(DaemonConfig config, std::ostream& log)
         lines_ = std::move(lines);
     }
     if (lines_)
-        haptics_ = std::make_unique<drivers::HapticPlayer>(*lines_, drivers::HapticOptions{.max_on_s = config_.haptics.max_on_s});
+        haptics_ = std::make_unique<drivers::HapticPlayer>(
+            *lines_, drivers::HapticOptions{.max_on_s = config_.haptics.max_on_s});
     output_ = std::make_unique<OutputStage>(speech_.get(), audio_.get(), haptics_.get(), log_);
 
     if (config_.detector.model != "none") {
@@ -74,8 +84,8 @@ Daemon::Daemon(DaemonConfig config, std::ostream& log)
         options.classes = detect::walker_classes();
         detector_ = std::make_unique<detect::Detector>(detect::find_model(manifest, config_.detector.model),
                                                        config_.detector.dir, options);
-        log_ << "daemon: obstacle detector " << config_.detector.model << " at " << config_.detector.rate_hz << " Hz"
-             << std::endl;
+        log_ << "daemon: obstacle detector " << config_.detector.model << " at " << config_.detector.rate_hz
+             << " Hz" << std::endl;
     }
     if (!config_.events_out.empty()) {
         events_.open(config_.events_out, std::ios::app);
@@ -102,16 +112,18 @@ Daemon::Daemon(DaemonConfig config, std::ostream& log)
         drivers::HidSettings hid{config_.buttons.vendor_id, config_.buttons.product_id, {}, 2.0};
         for (const auto& [name, bit] : config_.buttons.layout)
             hid.buttons.push_back({name, bit.byte, bit.mask});
-        buttons_ = std::make_unique<drivers::HidButtons>(hid, [this](bool connected, const std::string& message) {
-            log_ << "buttons: " << message << std::endl;
-            if (!connected)
-                enqueue("say", "Buttons not connected.");
-        });
+        buttons_ =
+            std::make_unique<drivers::HidButtons>(hid, [this](bool connected, const std::string& message) {
+                log_ << "buttons: " << message << std::endl;
+                if (!connected)
+                    enqueue("say", "Buttons not connected.");
+            });
         buttons_thread_ = std::thread([this] {
             while (!stop_.load()) {
                 for (const auto& e : buttons_->poll(50)) {
                     std::lock_guard lock(gestures_mutex_);
-                    gestures_.edge(e.button, e.down, std::chrono::duration<double>(Clock::now() - start_time_).count());
+                    gestures_.edge(e.button, e.down,
+                                   std::chrono::duration<double>(Clock::now() - start_time_).count());
                 }
             }
         });
@@ -144,6 +156,7 @@ Daemon::~Daemon() {
     } catch (const std::exception& e) {
         log_ << "daemon: on stopping: " << e.what() << std::endl;
     }
+    log_ << "daemon: stats " << status_json().dump() << std::endl;
     // Let the last words be heard (a saved map, a verdict), a few seconds at most.
     const auto deadline = Clock::now() + std::chrono::seconds(4);
     while (Clock::now() < deadline && (audio_->playing() || output_->spoken() < announced_))
@@ -166,8 +179,8 @@ void Daemon::announce(Announcement a) {
     if (a.kind != "status" && a.kind != "repeat")
         last_announcement_ = a;
     if (events_) {
-        nlohmann::ordered_json j{{"type", "announce"}, {"t", a.t},         {"kind", a.kind},
-                                 {"text", a.text},     {"mode", mode_},    {"priority", a.priority},
+        nlohmann::ordered_json j{{"type", "announce"}, {"t", a.t},          {"kind", a.kind},
+                                 {"text", a.text},     {"mode", mode_},     {"priority", a.priority},
                                  {"earcon", a.earcon}, {"haptic", a.haptic}};
         events_ << j.dump() << "\n";
         events_.flush();
@@ -185,9 +198,8 @@ void Daemon::capture_loop() {
             std::lock_guard lock(source_mutex_);
             if (!pending_replay_.empty()) {
                 try {
-                    source_ = std::make_unique<drivers::ReplaySource>(
-                        drivers::ReplaySettings{pending_replay_, camera_.fps > 0 ? camera_.fps : 30,
-                                                config_.camera.real_time});
+                    source_ = std::make_unique<drivers::ReplaySource>(drivers::ReplaySettings{
+                        pending_replay_, camera_.fps > 0 ? camera_.fps : 30, config_.camera.real_time});
                     source_state_ = "streaming";
                 } catch (const Error& e) {
                     log_ << "camera: " << e.what() << std::endl;
@@ -205,8 +217,9 @@ void Daemon::capture_loop() {
         bool keep = true;
         if (r.status == drivers::SourceStatus::frame) {
             if (r.frame.grey.cols != camera_.camera.width() || r.frame.grey.rows != camera_.camera.height()) {
-                log_ << "camera: frame of " << r.frame.grey.cols << "x" << r.frame.grey.rows << " but the calibration is "
-                     << camera_.camera.width() << "x" << camera_.camera.height() << "; frame ignored" << std::endl;
+                log_ << "camera: frame of " << r.frame.grey.cols << "x" << r.frame.grey.rows
+                     << " but the calibration is " << camera_.camera.width() << "x" << camera_.camera.height()
+                     << "; frame ignored" << std::endl;
             } else {
                 // A replay taken as fast as possible waits for room (nothing dropped); a live camera
                 // does not wait: the oldest frame makes room.
@@ -215,7 +228,8 @@ void Daemon::capture_loop() {
                 frames_.push({std::move(r.frame.grey), r.frame.t, Clock::now()});
                 captured_.fetch_add(1);
             }
-        } else if (r.status == drivers::SourceStatus::ended || r.status == drivers::SourceStatus::disconnected) {
+        } else if (r.status == drivers::SourceStatus::ended ||
+                   r.status == drivers::SourceStatus::disconnected) {
             log_ << "camera: " << r.message << std::endl;
             keep = false;
         }
@@ -287,7 +301,9 @@ void Daemon::pipeline_loop() {
         }
         if (detector_ && session_->wants_detections() && Clock::now() >= next_detection_) {
             detect_in_.push(*f);
-            next_detection_ = Clock::now() + std::chrono::microseconds(static_cast<long>(1e6 / config_.detector.rate_hz));
+            // A fixed cadence (not "now + period", which loses up to a frame period every time).
+            const auto period = std::chrono::microseconds(static_cast<long>(1e6 / config_.detector.rate_hz));
+            next_detection_ = std::max(next_detection_ + period, Clock::now() - period);
         }
         std::optional<Announcement> a;
         try {
@@ -301,7 +317,8 @@ void Daemon::pipeline_loop() {
             a = say("error", "Guidance stopped after an error.", kUrgentPriority, "error", "long");
         }
         fresh_detections_ = false;
-        capture_to_processed_.add(std::chrono::duration<double, std::milli>(Clock::now() - f->captured).count());
+        capture_to_processed_.add(
+            std::chrono::duration<double, std::milli>(Clock::now() - f->captured).count());
         if (a) {
             a->captured = f->captured;
             announce(std::move(*a));
@@ -325,7 +342,8 @@ std::string Daemon::chosen_map() {
 void Daemon::end_session() {
     if (!session_)
         return;
-    log_ << "daemon: ending " << session_->mode() << " after " << session_->frames() << " frames" << std::endl;
+    log_ << "daemon: ending " << session_->mode() << " after " << session_->frames() << " frames"
+         << std::endl;
     std::optional<Announcement> a = session_->finish();
     session_.reset();
     if (a)
@@ -356,10 +374,12 @@ void Daemon::start_mode(const std::string& mode) {
         if (mode == "verify")
             session_ = make_verify_session(camera_, store_, map);
         else
-            session_ = make_navigate_session(camera_, store_, map, config_.guidance, state_.reverse, detector_ != nullptr);
+            session_ = make_navigate_session(camera_, store_, map, config_.guidance, state_.reverse,
+                                             detector_ != nullptr);
     } catch (const Error& e) {
         log_ << "daemon: " << mode << " " << map << ": " << e.what() << std::endl;
-        announce(say("error", "Map " + spoken_name(map) + " cannot be used.", kUrgentPriority, "error", "long"));
+        announce(
+            say("error", "Map " + spoken_name(map) + " cannot be used.", kUrgentPriority, "error", "long"));
         return;
     }
     mode_ = mode;
@@ -378,7 +398,8 @@ void Daemon::run_action(const Action& a) {
         start_mode("idle");
     } else if (a.name == "next_mode") {
         auto it = std::find(kModeCycle.begin(), kModeCycle.end(), mode_);
-        const std::size_t next = it == kModeCycle.end() ? 0 : static_cast<std::size_t>(it - kModeCycle.begin()) + 1;
+        const std::size_t next =
+            it == kModeCycle.end() ? 0 : static_cast<std::size_t>(it - kModeCycle.begin()) + 1;
         start_mode(kModeCycle[next % kModeCycle.size()]);
     } else if (a.name == "repeat") {
         std::optional<Announcement> r = session_ ? session_->repeat_last() : std::nullopt;
@@ -489,7 +510,8 @@ nlohmann::json Daemon::status_json() const {
         std::size_t pulses = 0;
         for (const auto& c : in_process_lines_->changes())
             pulses += c.on;
-        s["haptics"] = {{"pulses", pulses}, {"on", in_process_lines_->is_on(0) || in_process_lines_->is_on(1)}};
+        s["haptics"] = {{"pulses", pulses},
+                        {"on", in_process_lines_->is_on(0) || in_process_lines_->is_on(1)}};
     }
     s["maps"] = store_.list();
     s["actions_pending"] = actions_queued_.load() - actions_done_.load();
@@ -518,7 +540,8 @@ std::string Daemon::handle_command(const std::string& line) {
         std::string name, arg;
         r >> name;
         std::getline(r >> std::ws, arg);
-        if (std::find(known_actions().begin(), known_actions().end(), name) == known_actions().end() && name != "map")
+        if (std::find(known_actions().begin(), known_actions().end(), name) == known_actions().end() &&
+            name != "map")
             return "error unknown action '" + name + "'";
         enqueue(name, arg);
         return "ok";
@@ -530,7 +553,8 @@ std::string Daemon::handle_command(const std::string& line) {
         if (edge != "down" && edge != "up")
             return "error usage: button NAME down|up";
         std::lock_guard lock(gestures_mutex_);
-        gestures_.edge(name, edge == "down", std::chrono::duration<double>(Clock::now() - start_time_).count());
+        gestures_.edge(name, edge == "down",
+                       std::chrono::duration<double>(Clock::now() - start_time_).count());
         return "ok";
     }
     if (verb == "replay") {
@@ -549,11 +573,13 @@ std::string Daemon::handle_command(const std::string& line) {
         quit_.store(true);
         return "ok";
     }
-    return "error unknown command '" + verb + "' (status, action NAME [ARG], button NAME down|up, replay PATH, sync, quit)";
+    return "error unknown command '" + verb +
+           "' (status, action NAME [ARG], button NAME down|up, replay PATH, sync, quit)";
 }
 
 void Daemon::check_usb() {
-    const std::filesystem::path folder = std::filesystem::path(config_.maps.usb_mount) / config_.maps.usb_folder;
+    const std::filesystem::path folder =
+        std::filesystem::path(config_.maps.usb_mount) / config_.maps.usb_folder;
     std::error_code ec;
     const auto st = std::filesystem::symlink_status(folder, ec);
     const bool present = !ec && std::filesystem::is_directory(st);
@@ -564,7 +590,8 @@ void Daemon::check_usb() {
             log_ << "usb: refused " << file << ": " << why << std::endl;
         std::string text;
         if (!r.imported.empty())
-            text += std::to_string(r.imported.size()) + (r.imported.size() == 1 ? " map loaded." : " maps loaded.");
+            text += std::to_string(r.imported.size()) +
+                    (r.imported.size() == 1 ? " map loaded." : " maps loaded.");
         if (!r.refused.empty())
             text += (text.empty() ? "" : " ") + std::to_string(r.refused.size()) +
                     (r.refused.size() == 1 ? " map refused." : " maps refused.");
@@ -593,7 +620,8 @@ void Daemon::tick() {
         on_gesture(g);
     }
     if (Clock::now() >= next_usb_check_) {
-        next_usb_check_ = Clock::now() + std::chrono::milliseconds(static_cast<int>(config_.maps.usb_poll_s * 1000));
+        next_usb_check_ =
+            Clock::now() + std::chrono::milliseconds(static_cast<int>(config_.maps.usb_poll_s * 1000));
         check_usb();
     }
 }

@@ -10,8 +10,8 @@
 #include <memory>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <systemd/sd-daemon.h>
+#include <CLI/CLI.hpp>
 
 #include "core/common/error.hpp"
 #include "daemon/config.hpp"
@@ -22,7 +22,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-void on_signal(int) { g_stop.store(true); }
+void on_signal(int) {
+    g_stop.store(true);
+}
 
 }  // namespace
 
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
         std::unique_ptr<blindnav::drivers::ControlSocket> control;
         if (!config.control_socket.empty()) {
             control = std::make_unique<blindnav::drivers::ControlSocket>(
-                config.control_socket, [&daemon](const std::string& line) { return daemon.handle_command(line); });
+                config.control_socket,
+                [&daemon](const std::string& line) { return daemon.handle_command(line); });
         }
         std::cout << "blindnavd: ready in "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s"

@@ -54,7 +54,8 @@ std::vector<std::uint8_t> read_file_nofollow(const std::string& path, std::uintm
     return bytes;
 }
 
-MapStore::MapStore(std::string dir, std::uintmax_t max_map_bytes) : dir_(std::move(dir)), max_bytes_(max_map_bytes) {
+MapStore::MapStore(std::string dir, std::uintmax_t max_map_bytes)
+    : dir_(std::move(dir)), max_bytes_(max_map_bytes) {
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (!fs::is_directory(dir_))
@@ -111,9 +112,8 @@ ImportResult MapStore::import_from(const std::string& folder) {
     for (const fs::path& file : files) {
         // File names on a stick are anyone's: lower-case them and refuse what is still not plain.
         std::string name = file.stem().string();
-        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) {
-            return c == ' ' ? '-' : static_cast<char>(std::tolower(c));
-        });
+        std::transform(name.begin(), name.end(), name.begin(),
+                       [](unsigned char c) { return c == ' ' ? '-' : static_cast<char>(std::tolower(c)); });
         if (!valid_map_name(name)) {
             result.refused.push_back({file.filename().string(), "the name must be a-z, 0-9, - and _"});
             continue;

@@ -13,7 +13,7 @@ namespace blindnav::daemon {
 bool valid_map_name(const std::string& name);
 
 struct ImportResult {
-    std::vector<std::string> imported;                          // names now in the store
+    std::vector<std::string> imported;                         // names now in the store
     std::vector<std::pair<std::string, std::string>> refused;  // file name, reason
 };
 

@@ -29,7 +29,10 @@ class RecordSession final : public ModeSession {
   public:
     RecordSession(const camera::CameraSettings& camera, MapStore& store, std::string name,
                   const GuidanceConfig& guidance)
-        : camera_(camera), store_(store), name_(std::move(name)), guidance_(guidance),
+        : camera_(camera),
+          store_(store),
+          name_(std::move(name)),
+          guidance_(guidance),
           recorder_(camera, {.sequential = false}) {}
 
     const char* mode() const override { return "record"; }
@@ -48,7 +51,8 @@ class RecordSession final : public ModeSession {
         if (r.state == slam::TrackingState::lost && last_state_ == slam::TrackingState::ok)
             a = say("record", "Tracking lost. Go back a few steps slowly.", kUrgentPriority, "lost", "long");
         else if (r.state == slam::TrackingState::ok && last_state_ != slam::TrackingState::ok)
-            a = say("record", ever_ok_ ? "Tracking again." : "Map started. Walk the route.", kInfoPriority, "found");
+            a = say("record", ever_ok_ ? "Tracking again." : "Map started. Walk the route.", kInfoPriority,
+                    "found");
         ever_ok_ = ever_ok_ || r.state == slam::TrackingState::ok;
         last_state_ = r.state;
         if (a)
@@ -61,16 +65,19 @@ class RecordSession final : public ModeSession {
         if (recorder_.map().keyframe_count() < 2)
             return say("map", "Nothing recorded: the map never started.", kUrgentPriority, "error", "long");
         try {
-            const session::SavedMap saved = session::save_recording(recorder_, camera_, store_.path_of(name_));
+            const session::SavedMap saved =
+                session::save_recording(recorder_, camera_, store_.path_of(name_));
             std::string length;
             try {
-                const auto geometry = session::route_geometry(recorder_.map(), guidance_.eye_height_m, false, name_);
+                const auto geometry =
+                    session::route_geometry(recorder_.map(), guidance_.eye_height_m, false, name_);
                 length = ", " + metres_text(geometry.route.length());
             } catch (const Error&) {
                 length = ", but its floor was not found: verify it before use";
             }
             saved_bytes_ = saved.bytes;
-            return say("map", spoken_name(name_) + " saved" + length + ".", kInfoPriority, "arrived", "triple");
+            return say("map", spoken_name(name_) + " saved" + length + ".", kInfoPriority, "arrived",
+                       "triple");
         } catch (const Error& e) {
             save_error_ = e.what();
             return say("error", "The map could not be saved.", kUrgentPriority, "error", "long");
@@ -78,7 +85,8 @@ class RecordSession final : public ModeSession {
     }
 
     std::string status() const override {
-        return "Recording " + spoken_name(name_) + (state_ == slam::TrackingState::ok ? ", tracking." : ", not tracking.");
+        return "Recording " + spoken_name(name_) +
+               (state_ == slam::TrackingState::ok ? ", tracking." : ", not tracking.");
     }
     nlohmann::json status_json() const override {
         return {{"mode", "record"},
@@ -96,7 +104,8 @@ class RecordSession final : public ModeSession {
     std::string name_;
     GuidanceConfig guidance_;
     slam::Recorder recorder_;
-    slam::TrackingState state_ = slam::TrackingState::initializing, last_state_ = slam::TrackingState::initializing;
+    slam::TrackingState state_ = slam::TrackingState::initializing,
+                        last_state_ = slam::TrackingState::initializing;
     bool ever_ok_ = false;
     std::uintmax_t saved_bytes_ = 0;
     std::string save_error_;
@@ -105,8 +114,10 @@ class RecordSession final : public ModeSession {
 class VerifySession final : public ModeSession {
   public:
     VerifySession(std::unique_ptr<session::LoadedMap> map, std::string name)
-        : map_(std::move(map)), name_(std::move(name)),
-          localizer_(map_->settings, *map_->file.map, map_->vocabulary), tally_(*map_->file.map) {}
+        : map_(std::move(map)),
+          name_(std::move(name)),
+          localizer_(map_->settings, *map_->file.map, map_->vocabulary),
+          tally_(*map_->file.map) {}
 
     const char* mode() const override { return "verify"; }
 
@@ -136,15 +147,17 @@ class VerifySession final : public ModeSession {
     std::optional<Announcement> finish() override {
         const session::Verdict v = tally_.verdict();
         verdict_ = v.summary;
-        return say("verdict", (v.usable ? "Map " + spoken_name(name_) + " is usable." : "Map " + spoken_name(name_) +
-                                                                                            " is not good enough: " +
-                                                                                            v.problems.front() + "."),
-                   kInfoPriority, v.usable ? "arrived" : "error", v.usable ? "triple" : "long");
+        return say(
+            "verdict",
+            (v.usable ? "Map " + spoken_name(name_) + " is usable."
+                      : "Map " + spoken_name(name_) + " is not good enough: " + v.problems.front() + "."),
+            kInfoPriority, v.usable ? "arrived" : "error", v.usable ? "triple" : "long");
     }
 
     std::string status() const override {
         return "Verifying " + spoken_name(name_) + ", " +
-               std::to_string(static_cast<int>(100 * tally_.route_coverage())) + " percent of the route seen.";
+               std::to_string(static_cast<int>(100 * tally_.route_coverage())) +
+               " percent of the route seen.";
     }
     nlohmann::json status_json() const override {
         const session::Verdict v = tally_.verdict();
@@ -170,7 +183,9 @@ class NavigateSession final : public ModeSession {
   public:
     NavigateSession(std::unique_ptr<session::LoadedMap> map, std::string name, const GuidanceConfig& guidance,
                     bool reverse, bool with_detector)
-        : map_(std::move(map)), name_(std::move(name)), with_detector_(with_detector),
+        : map_(std::move(map)),
+          name_(std::move(name)),
+          with_detector_(with_detector),
           navigation_(*map_, session::route_geometry(*map_->file.map, guidance.eye_height_m, reverse, name_),
                       options(guidance)),
           metres_per_unit_(navigation_.ground().metres_per_unit()) {}
@@ -180,8 +195,8 @@ class NavigateSession final : public ModeSession {
 
     std::optional<Announcement> process(const cv::Mat& grey, double t, const DetectionBatch* detections,
                                         std::ostream* events) override {
-        const session::NavigationStep s =
-            navigation_.step(grey, t, detections ? &detections->objects : nullptr, detections ? detections->t : 0);
+        const session::NavigationStep s = navigation_.step(
+            grey, t, detections ? &detections->objects : nullptr, detections ? detections->t : 0);
         ++frames_;
         last_ = s.guidance;
         state_ = s.localization.state;
@@ -247,9 +262,10 @@ std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& c
     return std::make_unique<VerifySession>(session::load_map(store.path_of(name), camera), name);
 }
 
-std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera, const MapStore& store,
-                                                   const std::string& name, const GuidanceConfig& guidance,
-                                                   bool reverse, bool with_detector) {
+std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera,
+                                                   const MapStore& store, const std::string& name,
+                                                   const GuidanceConfig& guidance, bool reverse,
+                                                   bool with_detector) {
     return std::make_unique<NavigateSession>(session::load_map(store.path_of(name), camera), name, guidance,
                                              reverse, with_detector);
 }

@@ -33,8 +33,8 @@ class ModeSession {
     virtual ~ModeSession() = default;
     virtual const char* mode() const = 0;
     // One frame; what to announce now, if anything. `events` gets JSON lines when non-null.
-    virtual std::optional<Announcement> process(const cv::Mat& grey, double t, const DetectionBatch* detections,
-                                                std::ostream* events) = 0;
+    virtual std::optional<Announcement> process(const cv::Mat& grey, double t,
+                                                const DetectionBatch* detections, std::ostream* events) = 0;
     // The mode ends: what to announce about it (saved map, verdict).
     virtual std::optional<Announcement> finish() = 0;
     virtual std::optional<Announcement> repeat_last() const { return std::nullopt; }
@@ -54,9 +54,10 @@ std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& c
 // Verify and navigate: localize in a stored map (throws blindnav::Error for a bad map).
 std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,
                                                  const std::string& name);
-std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera, const MapStore& store,
-                                                   const std::string& name, const GuidanceConfig& guidance,
-                                                   bool reverse, bool with_detector);
+std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera,
+                                                   const MapStore& store, const std::string& name,
+                                                   const GuidanceConfig& guidance, bool reverse,
+                                                   bool with_detector);
 
 // Map names are spoken: "route-3" is said "route 3".
 std::string spoken_name(const std::string& map_name);

@@ -16,7 +16,9 @@ OutputStage::~OutputStage() {
     thread_.join();
 }
 
-bool OutputStage::submit(Announcement a) { return ring_.push(std::move(a)); }
+bool OutputStage::submit(Announcement a) {
+    return ring_.push(std::move(a));
+}
 
 void OutputStage::run() {
     while (!stop_.load()) {
@@ -33,7 +35,8 @@ void OutputStage::run() {
         if (audio_) {
             drivers::Clip clip;
             try {
-                const drivers::Clip earcon = drivers::make_earcon(a->earcon, speech_ ? speech_->sample_rate() : 22050);
+                const drivers::Clip earcon =
+                    drivers::make_earcon(a->earcon, speech_ ? speech_->sample_rate() : 22050);
                 clip = speech_ ? drivers::concatenate(earcon, 0.05, speech_->say(a->text)) : earcon;
             } catch (const std::exception& e) {
                 log_ << "output: speech failed: " << e.what() << std::endl;
@@ -42,7 +45,8 @@ void OutputStage::run() {
         }
         if (a->captured != std::chrono::steady_clock::time_point{}) {
             capture_to_cue_.add(
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a->captured).count());
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a->captured)
+                    .count());
         }
         spoken_.fetch_add(1);
         log_ << "cue " << std::fixed << std::setprecision(2) << a->t << " s [" << a->kind << "] " << a->text

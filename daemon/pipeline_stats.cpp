@@ -35,7 +35,9 @@ nlohmann::json LatencyWindow::summary() const {
     if (s.empty())
         return {{"n", 0}, {"median_ms", 0}, {"p99_ms", 0}, {"max_ms", 0}};
     std::sort(s.begin(), s.end());
-    const auto at = [&](double q) { return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))]; };
+    const auto at = [&](double q) {
+        return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
+    };
     return {{"n", total}, {"median_ms", at(0.5)}, {"p99_ms", at(0.99)}, {"max_ms", s.back()}};
 }
 

@@ -8,7 +8,7 @@
 namespace blindnav::daemon {
 
 struct PersistentState {
-    std::string map;           // empty: none chosen
+    std::string map;            // empty: none chosen
     std::string mode = "idle";  // idle | verify | navigate (record is never resumed)
     bool reverse = false;
 };

@@ -58,8 +58,8 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
         for (const DetectedObject& d : *detections) {
             ObstacleReport report{d, std::nullopt};
             if (then) {
-                report.estimate = guidance::estimate_obstacle(guide_.frame(), map_.settings.camera, *then, d.box,
-                                                              guide_.route(), s.guidance.route_s);
+                report.estimate = guidance::estimate_obstacle(guide_.frame(), map_.settings.camera, *then,
+                                                              d.box, guide_.route(), s.guidance.route_s);
                 if (report.estimate) {
                     // Distance from where the user is now, not where the detector saw it from.
                     report.estimate->distance_m = (report.estimate->ground - s.guidance.position).norm();

@@ -57,8 +57,8 @@ class NavigationSession {
     // One camera frame at time t (seconds). `detections`, when given, were found in the frame taken
     // at `detections_t` (<= t: the detector runs behind tracking); they are placed with the pose the
     // camera had then, so a late detection is not misplaced by the user's motion since.
-    NavigationStep step(const cv::Mat& grey, double t, const std::vector<DetectedObject>* detections = nullptr,
-                        double detections_t = 0);
+    NavigationStep step(const cv::Mat& grey, double t,
+                        const std::vector<DetectedObject>* detections = nullptr, double detections_t = 0);
 
     std::optional<guidance::Cue> repeat_last() const { return cues_.repeat_last(); }
     const guidance::Guide& guide() const { return guide_; }

@@ -18,9 +18,11 @@ SavedMap save_recording(slam::Recorder& recorder, const camera::CameraSettings& 
     SavedMap saved;
     const auto start = std::chrono::steady_clock::now();
     const place::Vocabulary vocabulary = place::train_vocabulary(recorder.map());
-    saved.vocabulary_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    saved.vocabulary_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     saved.words = vocabulary.word_count();
-    mapfile::save(path, settings, recorder.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
+    mapfile::save(path, settings, recorder.map(),
+                  {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
     saved.bytes = std::filesystem::file_size(path);
     saved.keyframes = recorder.map().keyframe_count();
     saved.points = recorder.map().point_count();

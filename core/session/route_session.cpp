@@ -32,8 +32,8 @@ std::unique_ptr<LoadedMap> load_map(const std::string& map_path, const camera::C
 RouteGeometry route_geometry(const data::Map& map, double eye_height_m, bool reverse,
                              const std::string& origin) {
     if (!(eye_height_m > 0.5 && eye_height_m < 2.5))
-        throw Error("the eye height must be between 0.5 and 2.5 metres (it is " + std::to_string(eye_height_m) +
-                    ")");
+        throw Error("the eye height must be between 0.5 and 2.5 metres (it is " +
+                    std::to_string(eye_height_m) + ")");
     std::string why;
     auto frame = guidance::ground_frame_from_eye_height(map, eye_height_m, &why);
     if (!frame)

@@ -15,8 +15,8 @@ AlsaOutput::AlsaOutput(const AlsaSettings& s) : rate_(s.sample_rate), device_(s.
         if ((err = snd_config_update()) < 0 || (err = snd_config_copy(&config_, snd_config)) < 0)
             throw Error("audio: cannot read the ALSA configuration: " + std::string(snd_strerror(err)));
         snd_input_t* in = nullptr;
-        if ((err = snd_input_buffer_open(&in, s.extra_config.data(), static_cast<ssize_t>(s.extra_config.size()))) <
-            0)
+        if ((err = snd_input_buffer_open(&in, s.extra_config.data(),
+                                         static_cast<ssize_t>(s.extra_config.size()))) < 0)
             throw Error("audio: " + std::string(snd_strerror(err)));
         err = snd_config_load(config_, in);
         snd_input_close(in);
@@ -33,9 +33,9 @@ AlsaOutput::AlsaOutput(const AlsaSettings& s) : rate_(s.sample_rate), device_(s.
             snd_config_delete(config_);
         throw Error("audio: cannot open ALSA device '" + s.device + "': " + snd_strerror(err));
     }
-    err = snd_pcm_set_params(pcm_, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 2,
-                             static_cast<unsigned>(s.sample_rate), 1,
-                             static_cast<unsigned>(s.latency_s * 1e6));
+    err =
+        snd_pcm_set_params(pcm_, SND_PCM_FORMAT_S16_LE, SND_PCM_ACCESS_RW_INTERLEAVED, 2,
+                           static_cast<unsigned>(s.sample_rate), 1, static_cast<unsigned>(s.latency_s * 1e6));
     if (err < 0) {
         snd_pcm_close(pcm_);
         if (config_)

@@ -55,8 +55,10 @@ void AudioPlayer::run() {
         step = static_cast<double>(current.clip.sample_rate) / rate;
         // Equal-power panning.
         const double angle = (std::clamp(current.pan, -1.0, 1.0) + 1) * std::numbers::pi / 4;
-        gain_left = std::min(1.0f, static_cast<float>(options_.volume * std::cos(angle) * std::numbers::sqrt2));
-        gain_right = std::min(1.0f, static_cast<float>(options_.volume * std::sin(angle) * std::numbers::sqrt2));
+        gain_left =
+            std::min(1.0f, static_cast<float>(options_.volume * std::cos(angle) * std::numbers::sqrt2));
+        gain_right =
+            std::min(1.0f, static_cast<float>(options_.volume * std::sin(angle) * std::numbers::sqrt2));
         record = {current.label, written_.load(std::memory_order_relaxed), 0, false};
         playing_.store(true, std::memory_order_release);
     };
@@ -97,7 +99,8 @@ void AudioPlayer::run() {
             }
         }
         // Keep the stream a little ahead of the clock: continuous for the device, bounded latency.
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const auto due = static_cast<std::uint64_t>((elapsed + options_.lead_s) * rate);
         while (!failed_.load(std::memory_order_relaxed) && written_.load(std::memory_order_relaxed) < due) {
             for (std::size_t i = 0; i < period; ++i) {
@@ -120,7 +123,8 @@ void AudioPlayer::run() {
                 has_current = false;
                 if (has_next) {
                     has_next = false;
-                    if (std::chrono::steady_clock::now() - next_since < std::chrono::duration<double>(options_.max_wait_s))
+                    if (std::chrono::steady_clock::now() - next_since <
+                        std::chrono::duration<double>(options_.max_wait_s))
                         begin(std::move(next));
                     else
                         dropped_.fetch_add(1, std::memory_order_relaxed);

@@ -24,7 +24,8 @@ Clip tones(const std::vector<Tone>& parts, int rate, double amplitude) {
                 env = static_cast<double>(i) / static_cast<double>(ramp);
             if (n - i < ramp)
                 env = static_cast<double>(n - i) / static_cast<double>(ramp);
-            const double v = amplitude * env * std::sin(2 * std::numbers::pi * t.hz * static_cast<double>(i) / rate);
+            const double v =
+                amplitude * env * std::sin(2 * std::numbers::pi * t.hz * static_cast<double>(i) / rate);
             c.samples.push_back(static_cast<std::int16_t>(v * 32767));
         }
         c.samples.insert(c.samples.end(), static_cast<std::size_t>(t.gap_s * rate), 0);

@@ -49,8 +49,8 @@ Clip Speech::say(const std::string& text) {
     Clip clip{rate_, {}};
     {
         std::lock_guard engine(g_espeak_mutex);
-        const espeak_ERROR e = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_UTF8,
-                                            nullptr, &clip.samples);
+        const espeak_ERROR e = espeak_Synth(text.c_str(), text.size() + 1, 0, POS_CHARACTER, 0,
+                                            espeakCHARS_UTF8, nullptr, &clip.samples);
         if (e != EE_OK)
             throw Error("speech: espeak-ng could not say \"" + text + "\"");
         espeak_Synchronize();

@@ -44,7 +44,8 @@ bool write_all(int fd, const std::string& s) {
 
 }  // namespace
 
-ControlSocket::ControlSocket(std::string path, Handler handler) : path_(std::move(path)), handler_(std::move(handler)) {
+ControlSocket::ControlSocket(std::string path, Handler handler)
+    : path_(std::move(path)), handler_(std::move(handler)) {
     const sockaddr_un a = address_of(path_);
     struct stat st {};
     if (lstat(path_.c_str(), &st) == 0) {

@@ -4,12 +4,14 @@
 // away is reopened every `retry_s`; its absence is reported once, not every retry.
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
-
-typedef struct hid_device_ hid_device;
 
 namespace blindnav::drivers {
 
@@ -30,6 +32,32 @@ struct ButtonEdge {
     bool down = false;
 };
 
+// One open HID device: reads input reports. The hidapi backend talks to the real device; the
+// in-process backend is fed reports by a test (or a simulator) through the same interface.
+class HidDevice {
+  public:
+    virtual ~HidDevice() = default;
+    // Up to `size` bytes of one report: its length, 0 on timeout, < 0 when the device is gone.
+    virtual int read(std::uint8_t* report, std::size_t size, int timeout_ms) = 0;
+};
+
+// Opens a device, or gives nothing when it is not there.
+using HidOpener = std::function<std::unique_ptr<HidDevice>()>;
+HidOpener hidapi_opener(std::uint16_t vendor_id, std::uint16_t product_id);
+
+class InProcessHid final : public HidDevice {
+  public:
+    void feed(std::vector<std::uint8_t> report);
+    void unplug();  // the next read reports the device gone
+    int read(std::uint8_t* report, std::size_t size, int timeout_ms) override;
+
+  private:
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    std::deque<std::vector<std::uint8_t>> reports_;
+    bool gone_ = false;
+};
+
 // Which buttons changed between two reports (pure; tested without a device).
 std::vector<ButtonEdge> decode_report(const std::vector<HidButton>& layout, const std::uint8_t* previous,
                                       const std::uint8_t* report, std::size_t size);
@@ -37,7 +65,8 @@ std::vector<ButtonEdge> decode_report(const std::vector<HidButton>& layout, cons
 class HidButtons {
   public:
     using Listener = std::function<void(bool connected, const std::string& message)>;
-    HidButtons(HidSettings settings, Listener on_change);
+    // `open` defaults to hidapi with the settings' vendor and product id.
+    HidButtons(HidSettings settings, Listener on_change, HidOpener open = {});
     ~HidButtons();
     HidButtons(const HidButtons&) = delete;
     HidButtons& operator=(const HidButtons&) = delete;
@@ -50,7 +79,8 @@ class HidButtons {
 
     HidSettings settings_;
     Listener on_change_;
-    hid_device* device_ = nullptr;
+    HidOpener open_;
+    std::unique_ptr<HidDevice> device_;
     std::vector<std::uint8_t> previous_;
     std::chrono::steady_clock::time_point next_try_{};
     bool reported_absent_ = false;

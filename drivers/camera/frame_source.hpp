@@ -11,8 +11,8 @@
 namespace blindnav::drivers {
 
 struct CapturedFrame {
-    cv::Mat grey;               // CV_8UC1, the camera's size
-    double t = 0;               // seconds; a monotonic clock (driver timestamp) or the sequence's stamps
+    cv::Mat grey;                // CV_8UC1, the camera's size
+    double t = 0;                // seconds; a monotonic clock (driver timestamp) or the sequence's stamps
     std::uint64_t sequence = 0;  // counts every frame the source produced, to see drops
 };
 

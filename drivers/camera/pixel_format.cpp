@@ -61,9 +61,9 @@ cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes,
             const std::size_t bytes_per_pixel = format == PixelFormat::grey ? 1 : 2;
             const std::size_t row = w * bytes_per_pixel;
             if (stride < row || bytes < stride * (h - 1) + row) {
-                throw Error(std::string("camera buffer: ") + to_string(format) + " " + std::to_string(width) + "x" +
-                            std::to_string(height) + " needs " + std::to_string(stride * (h - 1) + row) +
-                            " bytes, got " + std::to_string(bytes));
+                throw Error(std::string("camera buffer: ") + to_string(format) + " " + std::to_string(width) +
+                            "x" + std::to_string(height) + " needs " +
+                            std::to_string(stride * (h - 1) + row) + " bytes, got " + std::to_string(bytes));
             }
             for (std::size_t y = 0; y < h; ++y) {
                 const std::uint8_t* src = data + y * stride;

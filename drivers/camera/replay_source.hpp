@@ -13,8 +13,8 @@ namespace blindnav::drivers {
 
 struct ReplaySettings {
     std::string path;
-    double fps = 30;          // for image folders without stamps
-    bool real_time = true;    // false: as fast as possible
+    double fps = 30;        // for image folders without stamps
+    bool real_time = true;  // false: as fast as possible
 };
 
 class ReplaySource final : public FrameSource {

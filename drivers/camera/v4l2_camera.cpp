@@ -24,7 +24,9 @@ int xioctl(int fd, unsigned long request, void* arg) {
     return r;
 }
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+    return std::strerror(errno);
+}
 
 }  // namespace
 
@@ -41,7 +43,8 @@ V4l2Camera::V4l2Camera(const V4l2Settings& settings) : settings_(settings) {
         v4l2_capability cap{};
         if (xioctl(fd_, VIDIOC_QUERYCAP, &cap) != 0)
             throw Error(settings_.device + ": not a V4L2 device (" + errno_text() + ")");
-        const std::uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
+        const std::uint32_t caps =
+            (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
         if (!(caps & V4L2_CAP_VIDEO_CAPTURE))
             throw Error(settings_.device + ": not a video capture device");
         if (!(caps & V4L2_CAP_STREAMING))
@@ -54,7 +57,9 @@ V4l2Camera::V4l2Camera(const V4l2Settings& settings) : settings_(settings) {
     }
 }
 
-V4l2Camera::~V4l2Camera() { close_device(); }
+V4l2Camera::~V4l2Camera() {
+    close_device();
+}
 
 void V4l2Camera::negotiate() {
     // The cheapest conversion first: GREY is copied, YUYV gives its luma, MJPEG must be decoded.
@@ -70,7 +75,8 @@ void V4l2Camera::negotiate() {
         if (xioctl(fd_, VIDIOC_S_FMT, &fmt) != 0)
             continue;
         // The driver may answer with another format or size: take only an exact match.
-        if (fmt.fmt.pix.pixelformat != fourcc_of(f) || fmt.fmt.pix.width != static_cast<std::uint32_t>(settings_.width) ||
+        if (fmt.fmt.pix.pixelformat != fourcc_of(f) ||
+            fmt.fmt.pix.width != static_cast<std::uint32_t>(settings_.width) ||
             fmt.fmt.pix.height != static_cast<std::uint32_t>(settings_.height))
             continue;
         format_ = f;
@@ -84,8 +90,8 @@ void V4l2Camera::negotiate() {
         xioctl(fd_, VIDIOC_S_PARM, &parm);  // not every driver sets a rate; frames then come as they come
         return;
     }
-    throw Error(settings_.device + ": offers none of " + tried + " at " + std::to_string(settings_.width) + "x" +
-                std::to_string(settings_.height));
+    throw Error(settings_.device + ": offers none of " + tried + " at " + std::to_string(settings_.width) +
+                "x" + std::to_string(settings_.height));
 }
 
 void V4l2Camera::start_streaming() {
@@ -163,9 +169,11 @@ CaptureResult V4l2Camera::next() {
         if (buf.index >= buffers_.size())
             throw Error(settings_.device + ": driver returned an unknown buffer");
         const auto* data = static_cast<const std::uint8_t*>(buffers_[buf.index].start);
-        r.frame.grey = to_grey(format_, data, std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length),
-                               settings_.width, settings_.height, stride_);
-        r.frame.t = static_cast<double>(buf.timestamp.tv_sec) + 1e-6 * static_cast<double>(buf.timestamp.tv_usec);
+        r.frame.grey =
+            to_grey(format_, data, std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length),
+                    settings_.width, settings_.height, stride_);
+        r.frame.t =
+            static_cast<double>(buf.timestamp.tv_sec) + 1e-6 * static_cast<double>(buf.timestamp.tv_usec);
         r.frame.sequence = sequence_++;
         r.status = SourceStatus::frame;
     } catch (const Error& e) {
@@ -177,8 +185,8 @@ CaptureResult V4l2Camera::next() {
 }
 
 std::string V4l2Camera::describe() const {
-    return settings_.device + " " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height) + " " +
-           to_string(format_);
+    return settings_.device + " " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height) +
+           " " + to_string(format_);
 }
 
 }  // namespace blindnav::drivers

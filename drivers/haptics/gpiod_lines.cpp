@@ -20,7 +20,8 @@ GpiodLines::GpiodLines(const std::string& chip, const std::vector<unsigned>& off
             for (gpiod_line* l : lines_)
                 gpiod_line_release(l);
             gpiod_chip_close(chip_);
-            throw Error("haptics: cannot drive line " + std::to_string(offset) + " of " + chip + " (" + why + ")");
+            throw Error("haptics: cannot drive line " + std::to_string(offset) + " of " + chip + " (" + why +
+                        ")");
         }
         lines_.push_back(line);
     }

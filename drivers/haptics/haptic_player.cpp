@@ -19,7 +19,8 @@ std::optional<HapticPattern> haptic_pattern(const std::string& id) {
         return repeat(both, 4, 0.08, 0.06);
     if (id == "both_long")
         return repeat(both, 2, 0.3, 0.15);
-    for (const auto& [side, mask] : {std::pair{std::string("left"), left}, std::pair{std::string("right"), right}}) {
+    for (const auto& [side, mask] :
+         {std::pair{std::string("left"), left}, std::pair{std::string("right"), right}}) {
         if (id == side + "_single")
             return repeat(mask, 1, 0.15, 0);
         if (id == side + "_double")
@@ -94,7 +95,8 @@ void HapticPlayer::run() {
                     lines_.set(i, (s.mask >> i) & 1u);
                 in_on = true;
                 on_since = now;
-                phase_end = now + std::chrono::duration_cast<clock::duration>(seconds(std::min(s.on_s, options_.max_on_s)));
+                phase_end = now + std::chrono::duration_cast<clock::duration>(
+                                      seconds(std::min(s.on_s, options_.max_on_s)));
             }
         }
         std::this_thread::sleep_for(seconds(options_.tick_s));

@@ -29,3 +29,5 @@ blindnav_test(test_daemon_e2e integration WHOLE SOURCES test_daemon_e2e.cpp
 target_compile_definitions(test_daemon_e2e PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>"
                            BLINDNAVD_EXE="$<TARGET_FILE:blindnavd>")
 add_dependencies(test_daemon_e2e blindnav blindnavd)
+add_test(NAME systemd_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(systemd_unit PROPERTIES LABELS integration SKIP_RETURN_CODE 77)

@@ -10,12 +10,12 @@
 #include <fstream>
 #include <thread>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include "core/mapfile/map_file.hpp"
 #include "drivers/buttons/control_socket.hpp"
@@ -32,7 +32,8 @@ using nlohmann::json;
 
 class DaemonProcess {
   public:
-    DaemonProcess(const std::string& config, const std::string& log, const std::string& socket) : socket_(socket) {
+    DaemonProcess(const std::string& config, const std::string& log, const std::string& socket)
+        : socket_(socket) {
         posix_spawn_file_actions_t actions;
         posix_spawn_file_actions_init(&actions);
         posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
@@ -61,7 +62,9 @@ class DaemonProcess {
         }
         return false;
     }
-    std::string command(const std::string& line) const { return drivers::send_control_command(socket_, line, 30000); }
+    std::string command(const std::string& line) const {
+        return drivers::send_control_command(socket_, line, 30000);
+    }
     json status() const { return json::parse(command("status")); }
     // Waits for the process to end; its exit code, or -1 after the time limit.
     int wait_exit(std::chrono::seconds limit = 60s) {
@@ -169,8 +172,8 @@ class DaemonEndToEnd : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
         dir_ = new test::TempDir();
-        const auto sim = test::run_command(std::string(BLINDNAV_EXE) + " sim --route L --seed 3 --out " +
-                                               dir_->file("L"), true);
+        const auto sim = test::run_command(
+            std::string(BLINDNAV_EXE) + " sim --route L --seed 3 --out " + dir_->file("L"), true);
         ASSERT_EQ(sim.exit_code, 0) << sim.out;
         fs::create_directories(dir_->file("usb"));
         std::ofstream(dir_->file("blindnavd.yaml")) << R"(camera:
@@ -186,7 +189,8 @@ haptics:
 audio:
   device: blindnav_wav
   alsa_config: |
-    pcm.blindnav_wav { type file slave.pcm "null" file ")" + dir_->file("audio.wav") + R"(" format "wav" }
+    pcm.blindnav_wav { type file slave.pcm "null" file ")" +
+                                                           dir_->file("audio.wav") + R"(" format "wav" }
 state_file: state.json
 control_socket: control.sock
 events_out: events.jsonl
@@ -257,13 +261,15 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
         damaged[damaged.size() / 3] ^= 0x10;
         std::ofstream(dir_->file("usb/blindnav-maps/damaged.map"), std::ios::binary) << damaged;
         ASSERT_TRUE(wait_for([&] { return d.status().at("maps").size() == 2; }, 30s)) << d.command("status");
-        ASSERT_TRUE(wait_for([&] { return any_contains(announced(read_events(events_path)), "1 map refused"); }, 10s));
+        ASSERT_TRUE(wait_for(
+            [&] { return any_contains(announced(read_events(events_path)), "1 map refused"); }, 10s));
         EXPECT_TRUE(any_contains(announced(read_events(events_path)), "1 map loaded"));
         EXPECT_TRUE(fs::exists(dir_->file("usb/blindnav-maps/from-device/route-1.map")));
         EXPECT_FALSE(fs::exists(dir_->file("store/damaged.map")));
 
-        EXPECT_EQ(d.command("frobnicate"), std::string("error unknown command 'frobnicate' (status, action NAME [ARG], "
-                                                       "button NAME down|up, replay PATH, sync, quit)"));
+        EXPECT_EQ(d.command("frobnicate"),
+                  std::string("error unknown command 'frobnicate' (status, action NAME [ARG], "
+                              "button NAME down|up, replay PATH, sync, quit)"));
         EXPECT_EQ(d.command("quit"), "ok");
         EXPECT_EQ(d.wait_exit(), 0);
     }
@@ -324,12 +330,14 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
 }
 
 TEST_F(DaemonEndToEnd, BadConfigurationStopsWithAClearMessage) {
-    std::ofstream(dir_->file("bad.yaml")) << "camera:\n  calibration: L/record/camera.yaml\nguidance:\n  eye_height_m: 7\n";
-    const auto r = test::run_command(std::string(BLINDNAVD_EXE) + " --config " + dir_->file("bad.yaml"), true);
+    std::ofstream(dir_->file("bad.yaml"))
+        << "camera:\n  calibration: L/record/camera.yaml\nguidance:\n  eye_height_m: 7\n";
+    const auto r =
+        test::run_command(std::string(BLINDNAVD_EXE) + " --config " + dir_->file("bad.yaml"), true);
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.out.find("guidance.eye_height_m"), std::string::npos) << r.out;
-    const auto ok = test::run_command(std::string(BLINDNAVD_EXE) + " --check-config --config " +
-                                          dir_->file("blindnavd.yaml"), true);
+    const auto ok = test::run_command(
+        std::string(BLINDNAVD_EXE) + " --check-config --config " + dir_->file("blindnavd.yaml"), true);
     EXPECT_EQ(ok.exit_code, 0) << ok.out;
     const auto missing = test::run_command(std::string(BLINDNAVD_EXE) + " --config /nonexistent.yaml", true);
     EXPECT_EQ(missing.exit_code, 2);

@@ -106,9 +106,9 @@ TEST(Audio, PansInterruptsAndKeepsTime) {
     EXPECT_NEAR(left_start, 0.2, 0.06);
     EXPECT_NEAR(right_start - left_start, 0.3, 0.06);
 
-    EXPECT_LT(level(w, 0, 0.0, left_start - 0.02), 1);  // silence before
+    EXPECT_LT(level(w, 0, 0.0, left_start - 0.02), 1);                    // silence before
     EXPECT_GT(level(w, 0, left_start + 0.02, right_start - 0.02), 3000);  // left tone on the left...
-    EXPECT_LT(level(w, 1, left_start + 0.02, right_start - 0.02), 10);   // ...not on the right
+    EXPECT_LT(level(w, 1, left_start + 0.02, right_start - 0.02), 10);    // ...not on the right
     EXPECT_GT(level(w, 1, right_start + 0.02, right_start + 0.28), 3000);
     EXPECT_LT(level(w, 0, right_start + 0.02, right_start + 0.28), 10);  // the left tone was cut
     EXPECT_LT(level(w, 0, right_start + 0.35, total), 1);                // nothing after
@@ -159,7 +159,8 @@ TEST(Speech, SynthesizesOnceAndCaches) {
 }
 
 TEST(Earcons, UrgentOnesAreDistinctAndShort) {
-    for (const char* id : {"obstacle", "lost", "found", "off_route", "turn_left", "arrived", "mode", "error"}) {
+    for (const char* id :
+         {"obstacle", "lost", "found", "off_route", "turn_left", "arrived", "mode", "error"}) {
         const Clip c = make_earcon(id, 22050);
         EXPECT_GT(c.seconds(), 0.02) << id;
         EXPECT_LT(c.seconds(), 0.6) << id;

@@ -12,7 +12,8 @@
 namespace blindnav::drivers {
 namespace {
 
-std::vector<ButtonGesture> run(GestureDetector& d, const std::vector<std::tuple<double, bool>>& edges, double until) {
+std::vector<ButtonGesture> run(GestureDetector& d, const std::vector<std::tuple<double, bool>>& edges,
+                               double until) {
     std::vector<ButtonGesture> out;
     std::size_t next = 0;
     for (double t = 0; t <= until; t += 0.01) {
@@ -74,6 +75,48 @@ TEST(HidReport, EdgesOfConfiguredBits) {
     EXPECT_FALSE(e[0].down);
 }
 
+TEST(HidButtons, ReportsBecomeEdgesAndAnUnplugReleasesEverything) {
+    InProcessHid* current = nullptr;
+    int opens = 0;
+    std::vector<std::string> changes;
+    HidSettings settings{0x1209, 0x0001, {{"main", 1, 0x01}, {"mode", 1, 0x02}}, 0.01};
+    HidButtons buttons(
+        settings, [&](bool connected, const std::string&) { changes.push_back(connected ? "on" : "off"); },
+        [&]() -> std::unique_ptr<HidDevice> {
+            if (++opens == 2)
+                return nullptr;  // absent once while reconnecting
+            auto d = std::make_unique<InProcessHid>();
+            current = d.get();
+            return d;
+        });
+    ASSERT_NE(current, nullptr);
+    current->feed({0x00, 0x01});
+    auto e = buttons.poll(10);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_EQ(e[0].button, "main");
+    EXPECT_TRUE(e[0].down);
+    current->feed({0x00, 0x03});
+    e = buttons.poll(10);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_EQ(e[0].button, "mode");
+    EXPECT_TRUE(buttons.poll(5).empty());  // timeout: nothing
+    current->unplug();
+    e = buttons.poll(10);
+    ASSERT_EQ(e.size(), 2u);  // both held buttons are released, none stays "held"
+    EXPECT_FALSE(e[0].down);
+    EXPECT_FALSE(e[1].down);
+    current = nullptr;
+    for (int i = 0; i < 100 && !current; ++i)
+        buttons.poll(5);
+    ASSERT_NE(current, nullptr);  // came back
+    current->feed({0x00, 0x02});
+    e = buttons.poll(10);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_EQ(e[0].button, "mode");
+    EXPECT_TRUE(e[0].down);
+    EXPECT_EQ(changes, (std::vector<std::string>{"on", "off", "on"}));
+}
+
 TEST(ControlSocket, AnswersLineByLine) {
     const std::string path = ::testing::TempDir() + "/ctl-test.sock";
     std::vector<std::string> seen;
@@ -96,9 +139,13 @@ TEST(ControlSocket, AnswersLineByLine) {
 
 TEST(ControlSocket, ReplacesAStaleSocketButNotAFile) {
     const std::string path = ::testing::TempDir() + "/ctl-stale.sock";
-    { ControlSocket first(path, [](const std::string&) { return std::string("one"); }); }
-    { ControlSocket again(path, [](const std::string&) { return std::string("two"); });
-      EXPECT_EQ(send_control_command(path, "x"), "two"); }
+    {
+        ControlSocket first(path, [](const std::string&) { return std::string("one"); });
+    }
+    {
+        ControlSocket again(path, [](const std::string&) { return std::string("two"); });
+        EXPECT_EQ(send_control_command(path, "x"), "two");
+    }
     const std::string file = ::testing::TempDir() + "/ctl-file";
     std::ofstream(file) << "precious";
     EXPECT_THROW(ControlSocket(file, [](const std::string&) { return std::string(); }), Error);

@@ -37,7 +37,8 @@ std::string expect_config_error(const std::string& yaml, const std::string& base
 TEST(DaemonConfig, MinimalFileGetsDefaultsAndResolvedPaths) {
     const std::string dir = temp_dir("config-min");
     std::ofstream(dir + "/cam.yaml") << "%YAML:1.0\n";
-    const DaemonConfig c = parse_config("camera:\n  calibration: cam.yaml\nmaps:\n  store: maps\n", "t.yaml", dir);
+    const DaemonConfig c =
+        parse_config("camera:\n  calibration: cam.yaml\nmaps:\n  store: maps\n", "t.yaml", dir);
     EXPECT_EQ(c.camera.source, "v4l2");
     EXPECT_EQ(c.camera.calibration, (fs::path(dir) / "cam.yaml").string());
     EXPECT_EQ(c.maps.store, (fs::path(dir) / "maps").string());
@@ -50,23 +51,33 @@ TEST(DaemonConfig, BadValuesNameTheKey) {
     const std::string dir = temp_dir("config-bad");
     std::ofstream(dir + "/cam.yaml") << "%YAML:1.0\n";
     const std::string cam = "camera:\n  calibration: cam.yaml\n";
-    EXPECT_NE(expect_config_error("camera:\n  source: v4l2\n", dir).find("camera.calibration"), std::string::npos);
-    EXPECT_NE(expect_config_error("camera:\n  calibration: nothere.yaml\n", dir).find("no such file"), std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "guidance:\n  eye_height_m: 3.5\n", dir).find("guidance.eye_height_m"),
+    EXPECT_NE(expect_config_error("camera:\n  source: v4l2\n", dir).find("camera.calibration"),
               std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "guidance:\n  eye_heigth_m: 1.5\n", dir).find("unknown key"), std::string::npos);
+    EXPECT_NE(expect_config_error("camera:\n  calibration: nothere.yaml\n", dir).find("no such file"),
+              std::string::npos);
+    EXPECT_NE(
+        expect_config_error(cam + "guidance:\n  eye_height_m: 3.5\n", dir).find("guidance.eye_height_m"),
+        std::string::npos);
+    EXPECT_NE(expect_config_error(cam + "guidance:\n  eye_heigth_m: 1.5\n", dir).find("unknown key"),
+              std::string::npos);
     EXPECT_NE(expect_config_error(cam + "camera2: {}\n", dir).find("camera2"), std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "guidance:\n  off_route_m: 0.4\n  back_on_route_m: 0.5\n", dir).find("hysteresis"),
+    EXPECT_NE(expect_config_error(cam + "guidance:\n  off_route_m: 0.4\n  back_on_route_m: 0.5\n", dir)
+                  .find("hysteresis"),
               std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "guidance:\n  method: magic\n", dir).find("heading"), std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "guidance:\n  eye_height_m: tall\n", dir).find("wrong type"), std::string::npos);
+    EXPECT_NE(expect_config_error(cam + "guidance:\n  method: magic\n", dir).find("heading"),
+              std::string::npos);
+    EXPECT_NE(expect_config_error(cam + "guidance:\n  eye_height_m: tall\n", dir).find("wrong type"),
+              std::string::npos);
     EXPECT_NE(expect_config_error(cam + "haptics:\n  backend: gpio\n  lines: [17]\n", dir).find("two GPIO"),
               std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "buttons:\n  backend: hid\n  vendor_id: 0x1234\n", dir).find("layout"),
+    EXPECT_NE(
+        expect_config_error(cam + "buttons:\n  backend: hid\n  vendor_id: 0x1234\n", dir).find("layout"),
+        std::string::npos);
+    EXPECT_NE(
+        expect_config_error(cam + "buttons:\n  actions:\n    main: {press: explode}\n", dir).find("explode"),
+        std::string::npos);
+    EXPECT_NE(expect_config_error(cam + "maps:\n  usb_folder: ../etc\n", dir).find("plain folder"),
               std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "buttons:\n  actions:\n    main: {press: explode}\n", dir).find("explode"),
-              std::string::npos);
-    EXPECT_NE(expect_config_error(cam + "maps:\n  usb_folder: ../etc\n", dir).find("plain folder"), std::string::npos);
     EXPECT_NE(expect_config_error("camera: [1, 2\n", dir).find("not valid YAML"), std::string::npos);
     EXPECT_NE(expect_config_error("", dir).find("empty"), std::string::npos);
 }

@@ -11,7 +11,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(std::chrono::steady_clock::duration d) {
+    return std::chrono::duration<double>(d).count();
+}
 
 TEST(Haptics, KnownPatternsAreBoundedAndSided) {
     for (const char* id : {"short", "long", "triple", "both_fast", "both_long", "left_single", "right_double",

@@ -58,7 +58,7 @@ TEST(PixelFormat, RefusesShortOrBrokenBuffers) {
     std::vector<std::uint8_t> buf(10, 0);
     EXPECT_THROW(to_grey(PixelFormat::grey, buf.data(), buf.size(), 4, 4, 4), Error);
     EXPECT_THROW(to_grey(PixelFormat::yuyv, buf.data(), buf.size(), 4, 2, 8), Error);
-    EXPECT_THROW(to_grey(PixelFormat::grey, buf.data(), buf.size(), 4, 2, 2), Error);  // stride < row
+    EXPECT_THROW(to_grey(PixelFormat::grey, buf.data(), buf.size(), 4, 2, 2), Error);   // stride < row
     EXPECT_THROW(to_grey(PixelFormat::mjpeg, buf.data(), buf.size(), 4, 2, 0), Error);  // not a JPEG
     EXPECT_THROW(to_grey(PixelFormat::mjpeg, buf.data(), 0, 4, 2, 0), Error);
 }

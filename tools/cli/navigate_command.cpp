@@ -47,7 +47,8 @@ void run(const NavigateArgs& a) {
         std::cerr << "navigate: obstacle detector " << name << ", every " << a.detect_every << " frames\n";
     }
     const auto loaded = session::load_map(a.map, camera::load_camera_settings(a.camera));
-    session::RouteGeometry geometry = session::route_geometry(*loaded->file.map, a.eye_height, a.reverse, a.map);
+    session::RouteGeometry geometry =
+        session::route_geometry(*loaded->file.map, a.eye_height, a.reverse, a.map);
     const double metres_per_unit = geometry.frame.metres_per_unit();
     session::NavigationOptions options;
     options.guide.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
@@ -79,12 +80,14 @@ void run(const NavigateArgs& a) {
         // Obstacles: detected on every few frames (a bounded rate), in this same frame (offline, the
         // detector does not lag behind), while the last frame had a trusted pose.
         std::vector<session::DetectedObject> seen;
-        const bool detect_now = detector && last_valid && frames % static_cast<std::size_t>(a.detect_every) == 0;
+        const bool detect_now =
+            detector && last_valid && frames % static_cast<std::size_t>(a.detect_every) == 0;
         if (detect_now) {
             for (const auto& d : detector->detect(img->grey))
                 seen.push_back({d.label, d.score, {d.box.x, d.box.y, d.box.width, d.box.height}});
         }
-        const session::NavigationStep s = navigation.step(img->grey, img->t, detect_now ? &seen : nullptr, img->t);
+        const session::NavigationStep s =
+            navigation.step(img->grey, img->t, detect_now ? &seen : nullptr, img->t);
         last_valid = s.guidance.valid;
         ++frames;
         trusted += s.quality == guidance::PoseQuality::trusted;

@@ -35,8 +35,8 @@ void run(const VerifyArgs& a) {
     if (loaded->vocabulary.word_count() == 0)
         std::cerr << "verify: the map has no place recognition vocabulary; training one from it\n";
     slam::Localizer localizer(settings, map, loaded->vocabulary);
-    std::cerr << "verify: map " << a.map << ": " << map.keyframe_count() << " keyframes, " << map.point_count()
-              << " points, loaded in " << loaded->load_seconds << " s\n";
+    std::cerr << "verify: map " << a.map << ": " << map.keyframe_count() << " keyframes, "
+              << map.point_count() << " points, loaded in " << loaded->load_seconds << " s\n";
 
     session::VerificationTally tally(map);
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
@@ -74,9 +74,10 @@ void run(const VerifyArgs& a) {
         io::write_tum(a.traj_out, trajectory);
     std::sort(ms.begin(), ms.end());
     std::sort(extract_ms.begin(), extract_ms.end());
-    std::cerr << "verify: median " << (ms.empty() ? 0 : ms[ms.size() / 2]) << " ms per frame, of which extraction "
-              << (extract_ms.empty() ? 0 : extract_ms[extract_ms.size() / 2]) << " ms; place recognition tried on "
-              << place_queries << " frames\n";
+    std::cerr << "verify: median " << (ms.empty() ? 0 : ms[ms.size() / 2])
+              << " ms per frame, of which extraction "
+              << (extract_ms.empty() ? 0 : extract_ms[extract_ms.size() / 2])
+              << " ms; place recognition tried on " << place_queries << " frames\n";
 
     // The verdict, in words a helper can act on.
     const session::Verdict verdict = tally.verdict();
@@ -93,7 +94,8 @@ void run(const VerifyArgs& a) {
     j["localized"] = tally.localized();
     j["low_confidence"] = tally.low_confidence();
     j["lost"] = tally.lost();
-    j["first_fix_s"] = tally.first_fix_s() < 0 ? nlohmann::json(nullptr) : nlohmann::json(tally.first_fix_s());
+    j["first_fix_s"] =
+        tally.first_fix_s() < 0 ? nlohmann::json(nullptr) : nlohmann::json(tally.first_fix_s());
     j["relocalizations"] = tally.relocalizations();
     j["route_coverage"] = tally.route_coverage();
     j["fps"] = seconds > 0 ? tally.frames() / seconds : 0;
