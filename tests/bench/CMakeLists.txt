@@ -10,5 +10,5 @@ target_compile_definitions(bench_slam PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SH
 add_executable(bench_map_load bench_map_load.cpp ../support/map_fixture.cpp)
 target_link_libraries(bench_map_load PRIVATE blindnav_slam blindnav_mapfile blindnav_place benchmark::benchmark)
 add_executable(bench_detector bench_detector.cpp)
-target_link_libraries(bench_detector PRIVATE blindnav_detect benchmark::benchmark opencv_imgcodecs)
+target_link_libraries(bench_detector PRIVATE blindnav_detect benchmark::benchmark opencv_imgcodecs opencv_dnn opencv_imgproc)
 target_compile_definitions(bench_detector PRIVATE BLINDNAV_SHARED_DIR="${BLINDNAV_SHARED_DIR}" BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
