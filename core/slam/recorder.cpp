@@ -19,6 +19,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_),
+      loop_closer_(ctx_, map_),
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
           [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
@@ -47,13 +48,30 @@ void Recorder::mapping_loop() {
         busy_.store(true);
         auto id = queue_.pop();
         if (id) {
-            mapper_.process(*id);
+            map_keyframe(*id);
             continue;
         }
         busy_.store(false);
         if (stop_.load())
             return;
         std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+}
+
+void Recorder::map_keyframe(data::KeyframeId id) {
+    mapper_.process(id);
+    if (!options_.loop_closing)
+        return;
+    if (auto closure = loop_closer_.process(id)) {
+        loops_.fetch_add(1);
+        std::lock_guard lock(correction_mutex_);
+        if (pending_correction_) {
+            // Two corrections before the tracker saw the first: keep the oldest poses.
+            for (auto& [kf, pose] : closure->old_poses)
+                pending_correction_->emplace(kf, pose);
+        } else {
+            pending_correction_ = std::move(closure->old_poses);
+        }
     }
 }
 
@@ -77,6 +95,13 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
         .extract(grey, frame.features);
     index_features(frame, ctx_.width, ctx_.height);
     const auto extracted = std::chrono::steady_clock::now();
+    {
+        std::lock_guard lock(correction_mutex_);
+        if (pending_correction_) {
+            tracker_.map_corrected(*pending_correction_);
+            pending_correction_.reset();
+        }
+    }
     const TrackResult r = tracker_.track(std::move(frame));
     FrameRecord rec;
     rec.index = next_index_ - 1;
@@ -107,7 +132,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
         }
     }
     for (data::KeyframeId id : pending_)
-        mapper_.process(id);
+        map_keyframe(id);
     pending_.clear();
     return frames_.back();
 }

@@ -1,10 +1,14 @@
 #pragma once
-// Record mode: runs feature extraction, tracking, local mapping over a camera sequence and leaves
-// the route map behind. Mapping runs in its own thread, or, with `sequential`, in the calling thread
-// right after each keyframe (repeatable results for tests).
+// Record mode: runs feature extraction, tracking, local mapping and loop closing over a camera
+// sequence and leaves the route map behind. Mapping and loop closing run in their own thread (one
+// after the other on each keyframe: a loop correction must not race a local bundle adjustment), or,
+// with `sequential`, in the calling thread right after each keyframe (repeatable results for tests).
 
 #include <atomic>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,6 +20,7 @@
 #include "core/data/map.hpp"
 #include "core/feature/orb_extractor.hpp"
 #include "core/slam/local_mapper.hpp"
+#include "core/slam/loop_closer.hpp"
 #include "core/slam/slam_context.hpp"
 #include "core/slam/tracker.hpp"
 
@@ -24,6 +29,10 @@ namespace blindnav::slam {
 struct RecorderOptions {
     bool sequential = false;
     bool final_global_bundle_adjustment = true;  // once, when the recording ends
+    // Off by default: the synthetic routes give it no revisit to find (the square ends where it began
+    // but facing 90 degrees away, so the two views share nothing), and an unverified correction could
+    // bend a good map. `blindnav record --loop-closing` turns it on.
+    bool loop_closing = false;
 };
 
 struct FrameRecord {
@@ -55,6 +64,7 @@ class Recorder {
     data::Map& map() { return map_; }
     const std::vector<FrameRecord>& frames() const { return frames_; }
     const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
+    int loops() const { return loops_.load(); }
     const SlamContext& context() const { return ctx_; }
     // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory() const;
@@ -63,6 +73,7 @@ class Recorder {
   private:
     void on_keyframe(data::KeyframeId id);
     void mapping_loop();
+    void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
 
     SlamContext ctx_;
     RecorderOptions options_;
@@ -70,7 +81,12 @@ class Recorder {
     feature::OrbExtractor extractor_;
     feature::OrbExtractor init_extractor_;  // twice the features, until the map exists (as ORB-SLAM)
     LocalMapper mapper_;
+    LoopCloser loop_closer_;
     Tracker tracker_;
+    // A loop correction moves keyframes under the tracker: it re-anchors at its next frame.
+    std::mutex correction_mutex_;
+    std::optional<std::map<data::KeyframeId, Eigen::Isometry3d>> pending_correction_;
+    std::atomic<int> loops_{0};
     std::vector<FrameRecord> frames_;
     std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;

@@ -296,4 +296,13 @@ data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
     return kf.id();
 }
 
+void Tracker::map_corrected(const std::map<data::KeyframeId, Eigen::Isometry3d>& old_poses) {
+    auto lock = map_.lock();
+    const auto old = old_poses.find(reference_kf_);
+    const data::Keyframe* ref = map_.keyframe(reference_kf_);
+    if (old == old_poses.end() || ref == nullptr)
+        return;
+    last_.world_to_camera = last_.world_to_camera * old->second.inverse() * ref->world_to_camera();
+}
+
 }  // namespace blindnav::slam

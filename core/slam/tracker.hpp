@@ -4,6 +4,7 @@
 // pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost.
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -47,6 +48,9 @@ class Tracker {
 
     TrackResult track(Frame frame);
     TrackingState state() const { return state_; }
+    // Keyframes moved (loop closing); `old_poses` are their world-to-camera poses before. The last
+    // frame's pose is carried along with its reference keyframe.
+    void map_corrected(const std::map<data::KeyframeId, Eigen::Isometry3d>& old_poses);
 
   private:
     TrackResult initialize(Frame& frame);

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <exception>
+#include <iostream>
 #include <thread>
 
 #include <fcntl.h>
@@ -45,6 +47,9 @@ class DaemonProcess {
         posix_spawn_file_actions_destroy(&actions);
     }
     ~DaemonProcess() {
+        // A failed run shows what the daemon said (a sanitizer report, an error) before it is gone.
+        if (::testing::Test::HasFailure() || std::uncaught_exceptions() > 0)
+            std::cerr << "---- daemon log " << log_ << ":\n" << test::read_file(log_) << "----\n";
         if (pid_ > 0) {
             kill(pid_, SIGKILL);
             waitpid(pid_, nullptr, 0);
@@ -81,7 +86,7 @@ class DaemonProcess {
     }
 
   private:
-    std::string socket_;
+    std::string socket_, log_;
     pid_t pid_ = -1;
 };
 

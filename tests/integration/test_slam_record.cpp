@@ -93,8 +93,10 @@ struct RouteBar {
 class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 
 // The bar is 0.15 % of the route length. Straight, L and zigzag meet it (measured 0.05-0.12 %);
-// U (0.25-0.85 % depending on the scene) and the square loop (0.23-0.6 %: no loop closing yet) do
-// not, and are held at 1 % here so that they cannot get worse unnoticed.
+// U (0.25-0.85 % depending on the scene) and the square loop (0.23-0.6 %) do not, and are held at 1 %
+// here so that they cannot get worse unnoticed. The square cannot be closed as rendered: its walk ends
+// where it began but facing 90 degrees away, so no view of the end shares anything with the start
+// (measured: 60-70 descriptor pairs, none geometrically consistent).
 INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
                          ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015},
                                            RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.01},
