@@ -35,7 +35,7 @@ using nlohmann::json;
 class DaemonProcess {
   public:
     DaemonProcess(const std::string& config, const std::string& log, const std::string& socket)
-        : socket_(socket) {
+        : socket_(socket), log_(log) {
         posix_spawn_file_actions_t actions;
         posix_spawn_file_actions_init(&actions);
         posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
@@ -260,11 +260,13 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
         EXPECT_EQ(events.back().at("text"), "You have arrived");
 
         // The technician's USB stick: one good map, one damaged.
-        fs::create_directories(dir_->file("usb/blindnav-maps"));
-        fs::copy_file(dir_->file("store/route-1.map"), dir_->file("usb/blindnav-maps/Park Loop.map"));
+        // Prepared beside the mount point and moved in at once, as a mounted stick appears.
+        fs::create_directories(dir_->file("stick"));
+        fs::copy_file(dir_->file("store/route-1.map"), dir_->file("stick/Park Loop.map"));
         std::string damaged = test::read_file(dir_->file("store/route-1.map"));
         damaged[damaged.size() / 3] ^= 0x10;
-        std::ofstream(dir_->file("usb/blindnav-maps/damaged.map"), std::ios::binary) << damaged;
+        std::ofstream(dir_->file("stick/damaged.map"), std::ios::binary) << damaged;
+        fs::rename(dir_->file("stick"), dir_->file("usb/blindnav-maps"));
         ASSERT_TRUE(wait_for([&] { return d.status().at("maps").size() == 2; }, 30s)) << d.command("status");
         ASSERT_TRUE(wait_for(
             [&] { return any_contains(announced(read_events(events_path)), "1 map refused"); }, 10s));
