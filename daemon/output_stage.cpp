@@ -49,8 +49,12 @@ void OutputStage::run() {
                     .count());
         }
         spoken_.fetch_add(1);
-        log_ << "cue " << std::fixed << std::setprecision(2) << a->t << " s [" << a->kind << "] " << a->text
-             << std::endl;
+        // Guidance cues carry their frame's time; the daemon's own words have none.
+        if (a->captured != std::chrono::steady_clock::time_point{})
+            log_ << "cue " << std::fixed << std::setprecision(2) << a->t << " s [" << a->kind << "] "
+                 << a->text << std::endl;
+        else
+            log_ << "cue [" << a->kind << "] " << a->text << std::endl;
     }
 }
 
