@@ -184,6 +184,11 @@ SceneSpec from_json(const json& root, const std::string& path) {
             s.walker.navigate_speed = w.positive("navigate_speed", 1.15);
         if (w.has("start_offset"))
             s.walker.start_offset = w.vec<2>("start_offset");
+        if (w.has("past_start_m")) {
+            s.walker.past_start_m = w.number("past_start_m");
+            if (s.walker.past_start_m < 0 || s.walker.past_start_m > 10)
+                w.fail("past_start_m", "must be in [0, 10] m");
+        }
         if (w.has("excursions")) {
             std::vector<Excursion> list;
             int i = 0;

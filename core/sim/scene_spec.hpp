@@ -33,6 +33,9 @@ struct WalkerSpec {
     std::optional<double> record_speed, navigate_speed;  // m/s; drawn in [1.0, 1.3] when unset
     std::optional<std::vector<Excursion>> excursions;    // navigate pass; drawn when unset
     std::optional<Eigen::Vector2d> start_offset;         // navigate pass; drawn within 0.3 m when unset
+    // Closed routes: both walks go on this far along the first leg after coming back to the start,
+    // as a helper recording a loop does so that the end sees what the start saw (0: stop at the start).
+    double past_start_m = 0;
 };
 
 struct SceneSpec {

@@ -156,7 +156,13 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
       navigate_effects_(camera.pinhole(), effects, spec_.seed * 2 + 1) {
     validate_route(spec_);
     cv::RNG rng(spec_.seed * 6364136223846793005ULL + 1442695040888963407ULL);
-    const geometry::Polyline2d centre(rounded_path(spec_.route, kCornerRadius, 0.02));
+    std::vector<Eigen::Vector2d> walked = spec_.route;
+    if (spec_.closed() && spec_.walker.past_start_m > 0) {
+        const Eigen::Vector2d leg = spec_.route[1] - spec_.route[0];
+        walked.push_back(spec_.route[0] +
+                         std::min(spec_.walker.past_start_m, 0.8 * leg.norm()) * leg.normalized());
+    }
+    const geometry::Polyline2d centre(rounded_path(walked, kCornerRadius, 0.02));
 
     record_plan_.centre = centre;
     record_plan_.style = HeadStyle::random(spec_.seed * 2);

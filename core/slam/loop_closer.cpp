@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <cstdio>
 #include <cstdlib>
+#include <numeric>
 #include <set>
 
 #include "core/common/splitmix64.hpp"
@@ -29,7 +29,9 @@ Sim3 from_pose(const Eigen::Isometry3d& world_to_camera) {
     return s;
 }
 
-Eigen::Vector3d view_direction(const data::Keyframe& kf) { return kf.camera_to_world().linear().col(2); }
+Eigen::Vector3d view_direction(const data::Keyframe& kf) {
+    return kf.camera_to_world().linear().col(2);
+}
 
 Sim3 umeyama(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
     Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
@@ -71,7 +73,8 @@ std::vector<data::KeyframeId> LoopCloser::candidates(const data::Keyframe& curre
     const double cos_max = std::cos(options_.max_view_angle_deg * M_PI / 180);
     const auto& covisible = current.covisibility();
     std::vector<std::pair<double, data::KeyframeId>> near;
-    for (std::size_t k = 0; k + static_cast<std::size_t>(options_.min_keyframes_apart) <= current_index; ++k) {
+    for (std::size_t k = 0; k + static_cast<std::size_t>(options_.min_keyframes_apart) <= current_index;
+         ++k) {
         const data::Keyframe* kf = map_.keyframe(order[k]);
         if (kf == nullptr || kf->bad() || covisible.count(kf->id()))
             continue;
@@ -87,8 +90,8 @@ std::vector<data::KeyframeId> LoopCloser::candidates(const data::Keyframe& curre
     return out;
 }
 
-std::vector<std::pair<data::PointId, data::PointId>> LoopCloser::match_points(const data::Keyframe& current,
-                                                                              const data::Keyframe& loop) const {
+std::vector<std::pair<data::PointId, data::PointId>> LoopCloser::match_points(
+    const data::Keyframe& current, const data::Keyframe& loop) const {
     const std::set<data::PointId> mine = neighbourhood_points(map_, current);
     std::vector<data::PointId> theirs;
     for (data::PointId p : neighbourhood_points(map_, loop)) {
@@ -177,7 +180,7 @@ std::optional<Sim3> LoopCloser::estimate(const std::vector<std::pair<data::Point
     return refined;
 }
 
-std::optional<LoopClosure> LoopCloser::process(data::KeyframeId current_id) {
+std::optional<LoopCandidate> LoopCloser::detect(data::KeyframeId current_id) {
     ++since_last_;
     if (since_last_ < options_.cooldown_keyframes)
         return std::nullopt;
@@ -201,37 +204,50 @@ std::optional<LoopClosure> LoopCloser::process(data::KeyframeId current_id) {
         }
         if (depths.empty())
             continue;
-        std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+        std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2),
+                         depths.end());
         const double threshold = options_.inlier_distance_fraction * depths[depths.size() / 2];
         std::vector<std::size_t> inliers;
         const auto s = estimate(pairs, threshold, &inliers);
         if (std::getenv("BLINDNAV_DEBUG_LOOPS"))
             std::fprintf(stderr, "loop? kf %llu (#%zu) vs %llu: %zu pairs, %zu inliers, dist %.3f\n",
-                         static_cast<unsigned long long>(current_id), index, static_cast<unsigned long long>(loop_id),
-                         pairs.size(), inliers.size(), (loop->centre() - current->centre()).norm());
+                         static_cast<unsigned long long>(current_id), index,
+                         static_cast<unsigned long long>(loop_id), pairs.size(), inliers.size(),
+                         (loop->centre() - current->centre()).norm());
         if (!s)
             continue;
         // A loop correction is a small drift, not a jump across the map.
         const double angle = Eigen::AngleAxisd(s->rotation).angle() * 180 / M_PI;
         if (s->scale < 0.7 || s->scale > 1.4 || angle > 20)
             continue;
-        LoopClosure closure;
-        closure.current = current_id;
-        closure.loop = loop_id;
-        closure.inliers = static_cast<int>(inliers.size());
-        closure.correction = *s;
-        closure.correction_units = (s->apply(current->centre()) - current->centre()).norm();
-        std::vector<std::pair<data::PointId, data::PointId>> fused;
+        LoopCandidate found;
+        found.current = current_id;
+        found.loop = loop_id;
+        found.correction = *s;
         for (std::size_t k : inliers)
-            fused.push_back(pairs[k]);
-        for (data::KeyframeId id : order)
-            closure.old_poses.emplace(id, map_.keyframe(id)->world_to_camera());
-        correct(closure, fused);
-        ++loops_;
-        since_last_ = 0;
-        return closure;
+            found.fused.push_back(pairs[k]);
+        return found;
     }
     return std::nullopt;
+}
+
+std::optional<LoopClosure> LoopCloser::close(const LoopCandidate& found) {
+    auto lock = map_.lock();
+    const data::Keyframe* current = map_.keyframe(found.current);
+    if (current == nullptr || map_.keyframe(found.loop) == nullptr)
+        return std::nullopt;  // culled meanwhile
+    LoopClosure closure;
+    closure.current = found.current;
+    closure.loop = found.loop;
+    closure.inliers = static_cast<int>(found.fused.size());
+    closure.correction = found.correction;
+    closure.correction_units = (found.correction.apply(current->centre()) - current->centre()).norm();
+    for (data::KeyframeId id : map_.keyframes_in_order())
+        closure.old_poses.emplace(id, map_.keyframe(id)->world_to_camera());
+    correct(closure, found.fused);
+    ++loops_;
+    since_last_ = 0;
+    return closure;
 }
 
 void LoopCloser::correct(const LoopClosure& closure,
@@ -244,7 +260,9 @@ void LoopCloser::correct(const LoopClosure& closure,
         before.push_back(from_pose(map_.keyframe(id)->world_to_camera()));
     }
     std::vector<optimize::PoseGraphEdge> edges;
-    const auto relative = [&](std::size_t i, std::size_t j) { return compose(before[i], before[j].inverse()); };
+    const auto relative = [&](std::size_t i, std::size_t j) {
+        return compose(before[i], before[j].inverse());
+    };
     for (std::size_t k = 1; k < order.size(); ++k)
         edges.push_back({k, k - 1, relative(k, k - 1), 1.0});
     for (data::KeyframeId id : order) {
@@ -256,9 +274,24 @@ void LoopCloser::correct(const LoopClosure& closure,
         }
     }
     // The loop: the current keyframe as seen from the loop's side of the map.
-    const std::size_t c = index[closure.current], l = index[closure.loop];
-    const Sim3 corrected_current = compose(before[c], closure.correction.inverse());
-    edges.push_back({c, l, compose(corrected_current, before[l].inverse()), 1.0});
+    // Its neighbours too: each as corrected by the loop's Sim(3), against the loop keyframe and the
+    // loop keyframe's own neighbours (the links the fused points will make).
+    std::vector<data::KeyframeId> here = map_.keyframe(closure.current)->best_covisible(5, 30);
+    here.push_back(closure.current);
+    std::vector<data::KeyframeId> there = map_.keyframe(closure.loop)->best_covisible(5, 30);
+    there.push_back(closure.loop);
+    for (data::KeyframeId a : here) {
+        const auto ia = index.find(a);
+        if (ia == index.end())
+            continue;
+        const Sim3 corrected = compose(before[ia->second], closure.correction.inverse());
+        for (data::KeyframeId b : there) {
+            const auto ib = index.find(b);
+            if (ib != index.end() && ib->second != ia->second)
+                edges.push_back(
+                    {ia->second, ib->second, compose(corrected, before[ib->second].inverse()), 1.0});
+        }
+    }
 
     std::vector<Sim3> after = before;
     if (!optimize::optimize_pose_graph(after, edges, 0, 20))

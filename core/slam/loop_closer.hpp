@@ -33,10 +33,16 @@ struct LoopClosingOptions {
     int cooldown_keyframes = 15;  // after a closure, do not search again for this many keyframes
 };
 
+struct LoopCandidate {
+    data::KeyframeId current = data::kNone, loop = data::kNone;
+    Sim3 correction;                                             // current's side of the map -> loop's side
+    std::vector<std::pair<data::PointId, data::PointId>> fused;  // inlier matches: (current's, loop's)
+};
+
 struct LoopClosure {
     data::KeyframeId current = data::kNone, loop = data::kNone;
     int inliers = 0;
-    Sim3 correction;         // current's side of the map -> loop's side, before the pose graph
+    Sim3 correction;              // current's side of the map -> loop's side, before the pose graph
     double correction_units = 0;  // how far the current keyframe moved (map units)
     std::map<data::KeyframeId, Eigen::Isometry3d> old_poses;  // world-to-camera before correction
 };
@@ -45,19 +51,23 @@ class LoopCloser {
   public:
     LoopCloser(const SlamContext& context, data::Map& map, LoopClosingOptions options = {});
 
-    // Looks for a loop at `current` (just processed by local mapping) and closes it. Takes the map
-    // lock while it works.
-    std::optional<LoopClosure> process(data::KeyframeId current);
+    // Looks for a loop at `current` (just processed by local mapping). Takes the map lock.
+    std::optional<LoopCandidate> detect(data::KeyframeId current);
+    // Corrects the map for a detected loop. Takes the map lock; the caller keeps tracking paused
+    // (the tracker's last pose is re-anchored from `old_poses` before it tracks again).
+    std::optional<LoopClosure> close(const LoopCandidate& loop);
     int loops() const { return loops_; }
 
   private:
-    std::vector<data::KeyframeId> candidates(const data::Keyframe& current, const std::vector<data::KeyframeId>& order,
+    std::vector<data::KeyframeId> candidates(const data::Keyframe& current,
+                                             const std::vector<data::KeyframeId>& order,
                                              std::size_t current_index) const;
     std::vector<std::pair<data::PointId, data::PointId>> match_points(const data::Keyframe& current,
                                                                       const data::Keyframe& loop) const;
-    std::optional<Sim3> estimate(const std::vector<std::pair<data::PointId, data::PointId>>& pairs, double threshold,
-                                 std::vector<std::size_t>* inliers) const;
-    void correct(const LoopClosure& closure, const std::vector<std::pair<data::PointId, data::PointId>>& fused);
+    std::optional<Sim3> estimate(const std::vector<std::pair<data::PointId, data::PointId>>& pairs,
+                                 double threshold, std::vector<std::size_t>* inliers) const;
+    void correct(const LoopClosure& closure,
+                 const std::vector<std::pair<data::PointId, data::PointId>>& fused);
 
     const SlamContext& ctx_;
     data::Map& map_;

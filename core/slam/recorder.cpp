@@ -22,7 +22,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       loop_closer_(ctx_, map_),
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
-          [this] { return options_.sequential || (!busy_.load() && queue_.size_approx() == 0); }) {
+          [this] { return options_.sequential || (!busy_.load() && queued() == 0); }) {
     ctx_ = make_slam_context(settings, extractor_);
     if (!options_.sequential)
         thread_ = std::thread([this] { mapping_loop(); });
@@ -34,19 +34,31 @@ Recorder::~Recorder() {
         thread_.join();
 }
 
+std::size_t Recorder::queued() const {
+    std::lock_guard lock(queue_mutex_);
+    return queue_.size();
+}
+
 void Recorder::on_keyframe(data::KeyframeId id) {
     if (options_.sequential) {
         pending_.push_back(id);
         return;
     }
-    while (!queue_.push(id))
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::lock_guard lock(queue_mutex_);
+    queue_.push_back(id);
 }
 
 void Recorder::mapping_loop() {
     for (;;) {
         busy_.store(true);
-        auto id = queue_.pop();
+        std::optional<data::KeyframeId> id;
+        {
+            std::lock_guard lock(queue_mutex_);
+            if (!queue_.empty()) {
+                id = queue_.front();
+                queue_.pop_front();
+            }
+        }
         if (id) {
             map_keyframe(*id);
             continue;
@@ -62,22 +74,19 @@ void Recorder::map_keyframe(data::KeyframeId id) {
     mapper_.process(id);
     if (!options_.loop_closing)
         return;
-    if (auto closure = loop_closer_.process(id)) {
+    const auto found = loop_closer_.detect(id);
+    if (!found)
+        return;
+    std::lock_guard pause(tracking_mutex_);  // between two frames
+    if (auto closure = loop_closer_.close(*found)) {
+        tracker_.map_corrected(closure->old_poses);
         loops_.fetch_add(1);
-        std::lock_guard lock(correction_mutex_);
-        if (pending_correction_) {
-            // Two corrections before the tracker saw the first: keep the oldest poses.
-            for (auto& [kf, pose] : closure->old_poses)
-                pending_correction_->emplace(kf, pose);
-        } else {
-            pending_correction_ = std::move(closure->old_poses);
-        }
     }
 }
 
 void Recorder::finish() {
     if (!options_.sequential) {
-        while (queue_.size_approx() > 0 || busy_.load())
+        while (queued() > 0 || busy_.load())
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (options_.final_global_bundle_adjustment) {
@@ -95,13 +104,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
         .extract(grey, frame.features);
     index_features(frame, ctx_.width, ctx_.height);
     const auto extracted = std::chrono::steady_clock::now();
-    {
-        std::lock_guard lock(correction_mutex_);
-        if (pending_correction_) {
-            tracker_.map_corrected(*pending_correction_);
-            pending_correction_.reset();
-        }
-    }
+    std::unique_lock tracking(tracking_mutex_);
     const TrackResult r = tracker_.track(std::move(frame));
     FrameRecord rec;
     rec.index = next_index_ - 1;
@@ -121,6 +124,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.track_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     frames_.push_back(rec);
+    tracking.unlock();
     for (const auto& b : r.backfilled) {
         for (FrameRecord& f : frames_) {
             if (f.index != b.index)

@@ -5,6 +5,7 @@
 // with `sequential`, in the calling thread right after each keyframe (repeatable results for tests).
 
 #include <atomic>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -29,10 +30,9 @@ namespace blindnav::slam {
 struct RecorderOptions {
     bool sequential = false;
     bool final_global_bundle_adjustment = true;  // once, when the recording ends
-    // Off by default: the synthetic routes give it no revisit to find (the square ends where it began
-    // but facing 90 degrees away, so the two views share nothing), and an unverified correction could
-    // bend a good map. `blindnav record --loop-closing` turns it on.
-    bool loop_closing = false;
+    // Closes a loop when the walk comes back to a mapped place with a view it had (a helper
+    // recording a loop walks on past the start; see LoopCloser).
+    bool loop_closing = true;
 };
 
 struct FrameRecord {
@@ -74,6 +74,7 @@ class Recorder {
     void on_keyframe(data::KeyframeId id);
     void mapping_loop();
     void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
+    std::size_t queued() const;
 
     SlamContext ctx_;
     RecorderOptions options_;
@@ -83,15 +84,19 @@ class Recorder {
     LocalMapper mapper_;
     LoopCloser loop_closer_;
     Tracker tracker_;
-    // A loop correction moves keyframes under the tracker: it re-anchors at its next frame.
-    std::mutex correction_mutex_;
-    std::optional<std::map<data::KeyframeId, Eigen::Isometry3d>> pending_correction_;
+    // Held while a frame is tracked; a loop correction takes it, so that keyframes move between two
+    // frames and the tracker is re-anchored before the next.
+    std::mutex tracking_mutex_;
     std::atomic<int> loops_{0};
     std::vector<FrameRecord> frames_;
     std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;
 
-    RingBuffer<data::KeyframeId> queue_{64, Overflow::reject};
+    // Keyframe ids waiting for mapping (a few at most: the tracker makes keyframes when mapping is
+    // idle). A mutex-guarded queue rather than a ring: pushing must never wait, since the mapping
+    // thread may itself be waiting for the tracker to finish its frame.
+    mutable std::mutex queue_mutex_;
+    std::deque<data::KeyframeId> queue_;
     std::atomic<bool> busy_{false}, stop_{false};
     std::thread thread_;
 };

@@ -1,6 +1,7 @@
 // Record-mode SLAM against exact ground truth: the synthetic routes (rendered in memory), the real
 // KITTI 07 sequence (skipped with a message when ../shared is absent), and hard inputs.
 #include <algorithm>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -61,15 +62,10 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     return r;
 }
 
-RecordRun record_route(const std::string& route, bool sequential,
-                       std::unique_ptr<slam::Recorder>* keep = nullptr) {
-    sim::SceneSpec spec;
-    spec.name = route;
-    spec.route = sim::named_route(route);
-    spec.seed = 3;
+RecordRun record_spec(const sim::SceneSpec& spec, const slam::RecorderOptions& options,
+                      std::unique_ptr<slam::Recorder>* keep = nullptr, io::Trajectory* truth = nullptr) {
     sim::Simulation simulation(spec, {}, sim::load_photos(test::shared_path("photos").string()));
-    auto rec = std::make_unique<slam::Recorder>(settings_for(simulation),
-                                                slam::RecorderOptions{.sequential = sequential});
+    auto rec = std::make_unique<slam::Recorder>(settings_for(simulation), options);
     io::Trajectory gt;
     cv::Mat grey;
     for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i) {
@@ -83,7 +79,18 @@ RecordRun record_route(const std::string& route, bool sequential,
     r.length_m = simulation.recorded_path().length();
     if (keep != nullptr)
         *keep = std::move(rec);
+    if (truth != nullptr)
+        *truth = std::move(gt);
     return r;
+}
+
+RecordRun record_route(const std::string& route, bool sequential,
+                       std::unique_ptr<slam::Recorder>* keep = nullptr) {
+    sim::SceneSpec spec;
+    spec.name = route;
+    spec.route = sim::named_route(route);
+    spec.seed = 3;
+    return record_spec(spec, slam::RecorderOptions{.sequential = sequential}, keep);
 }
 
 struct RouteBar {
@@ -108,7 +115,10 @@ TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
     const RecordRun r = record_route(GetParam().route, true, &rec);
     std::cerr << GetParam().route << ": " << r.tracked << "/" << r.frames << " tracked, first ok at frame "
               << r.first_ok << ", ATE " << r.ate_rmse * 1000 << " mm = " << 100 * r.ate_rmse / r.length_m
-              << " % of " << r.length_m << " m, " << r.keyframes << " keyframes\n";
+              << " % of " << r.length_m << " m, " << r.keyframes << " keyframes, " << rec->loops()
+              << " loops\n";
+    // None of these walks revisits a place with a view it had: a loop found here would be false.
+    EXPECT_EQ(rec->loops(), 0);
     ASSERT_GE(r.first_ok, 0);
     EXPECT_LE(r.first_ok, 30) << "initialized later than 1 s into the walk";
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
@@ -124,6 +134,83 @@ TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
     EXPECT_EQ(loaded.map->keyframes_in_order(), rec->map().keyframes_in_order());
     // Map size bar: 20 MB for an 800-frame route, scaled to this one's frames.
     EXPECT_LT(static_cast<double>(bytes.size()), 20e6 * static_cast<double>(r.frames) / 800.0);
+}
+
+// How far apart the estimate puts two frames, against the truth: after Sim(3) alignment, in metres.
+double relative_error(const slam::Recorder& rec, const io::Trajectory& gt, std::size_t a, std::size_t b) {
+    const io::Trajectory est = to_trajectory(rec.trajectory());
+    const auto ate = eval::absolute_trajectory_error(gt, est, {});
+    const auto find = [&](double t) -> std::optional<Eigen::Vector3d> {
+        for (const auto& p : est) {
+            if (std::abs(p.t - t) < 1e-6)
+                return ate.alignment.apply(Eigen::Vector3d(p.camera_to_world.translation()));
+        }
+        return std::nullopt;
+    };
+    const auto ea = find(gt[a].t), eb = find(gt[b].t);
+    if (!ea || !eb)
+        return 1e9;
+    const Eigen::Vector3d truth = gt[b].camera_to_world.translation() - gt[a].camera_to_world.translation();
+    return ((*eb - *ea) - truth).norm();
+}
+
+// The square as a helper records a loop: walking on past the start so that the end sees what the
+// start saw. Loop closing must find it, and the start and the revisit must then agree.
+TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
+    sim::SceneSpec spec;
+    spec.name = "square";
+    spec.route = sim::named_route("square");
+    spec.seed = 3;
+    spec.walker.past_start_m = 3;
+    std::unique_ptr<slam::Recorder> closed, open;
+    io::Trajectory gt;
+    const RecordRun with = record_spec(spec, {.sequential = true, .loop_closing = true}, &closed, &gt);
+    const RecordRun without = record_spec(spec, {.sequential = true, .loop_closing = false}, &open);
+    // The revisit: the frame of the second pass nearest to where the walk began (truth).
+    std::size_t revisit = gt.size() / 2;
+    for (std::size_t i = gt.size() / 2; i < gt.size(); ++i) {
+        if ((gt[i].camera_to_world.translation() - gt[0].camera_to_world.translation()).norm() <
+            (gt[revisit].camera_to_world.translation() - gt[0].camera_to_world.translation()).norm())
+            revisit = i;
+    }
+    // A little after the start, once tracking is established, to the same place on the second pass.
+    std::size_t start = 15, again = revisit;
+    for (std::size_t i = revisit; i < gt.size(); ++i) {
+        if ((gt[i].camera_to_world.translation() - gt[start].camera_to_world.translation()).norm() <
+            (gt[again].camera_to_world.translation() - gt[start].camera_to_world.translation()).norm())
+            again = i;
+    }
+    const double closed_gap = relative_error(*closed, gt, start, again);
+    const double open_gap = relative_error(*open, gt, start, again);
+    std::cerr << "square past the start: loops " << closed->loops() << ", ATE " << with.ate_rmse * 1000
+              << " mm (" << 100 * with.ate_rmse / with.length_m << " % of " << with.length_m << " m) vs "
+              << without.ate_rmse * 1000 << " mm without loop closing; start/revisit gap "
+              << closed_gap * 1000 << " mm vs " << open_gap * 1000 << " mm\n";
+    EXPECT_GE(closed->loops(), 1);
+    EXPECT_EQ(open->loops(), 0);
+    EXPECT_GE(static_cast<double>(with.tracked_after_init),
+              0.98 * static_cast<double>(with.frames_after_init));
+    EXPECT_LE(with.ate_rmse / with.length_m, 0.0015);
+    EXPECT_LT(with.ate_rmse, without.ate_rmse);
+    EXPECT_LE(closed_gap, 0.02);
+}
+
+// The same with mapping and loop closing in their thread: the correction reaches the tracker between
+// frames.
+TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
+    sim::SceneSpec spec;
+    spec.name = "square";
+    spec.route = sim::named_route("square");
+    spec.seed = 3;
+    spec.walker.past_start_m = 3;
+    std::unique_ptr<slam::Recorder> rec;
+    const RecordRun r = record_spec(spec, {.sequential = false, .loop_closing = true}, &rec);
+    std::cerr << "square past the start, threaded: loops " << rec->loops() << ", " << r.tracked << "/"
+              << r.frames << " tracked, ATE " << r.ate_rmse * 1000 << " mm (" << 100 * r.ate_rmse / r.length_m
+              << " %)\n";
+    EXPECT_GE(rec->loops(), 1);
+    EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
+    EXPECT_LE(r.ate_rmse / r.length_m, 0.0015);
 }
 
 TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {

@@ -23,7 +23,8 @@ std::vector<Sim3> circle(int n) {
     for (int k = 0; k < n; ++k) {
         const double a = 2 * M_PI * k / n;
         const Eigen::Vector3d centre(5 * std::cos(a), 0, 5 * std::sin(a));
-        const Eigen::Matrix3d camera_to_world = Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        const Eigen::Matrix3d camera_to_world =
+            Eigen::AngleAxisd(-a, Eigen::Vector3d::UnitY()).toRotationMatrix();
         Sim3 s;
         s.rotation = camera_to_world.transpose();
         s.translation = -(s.rotation * centre);
@@ -61,13 +62,14 @@ TEST(PoseGraph, ALoopEdgeRemovesAccumulatedDrift) {
     ASSERT_TRUE(optimize_pose_graph(poses, edges, 0, 50));
     double worst = 0;
     for (int k = 0; k < n; ++k) {
-        worst = std::max(worst, centre_error(poses[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>(k)]));
+        worst = std::max(
+            worst, centre_error(poses[static_cast<std::size_t>(k)], truth[static_cast<std::size_t>(k)]));
         const Eigen::Matrix3d& r = poses[static_cast<std::size_t>(k)].rotation;
         EXPECT_LT((r * r.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-9);  // still a rotation
         EXPECT_NEAR(r.determinant(), 1.0, 1e-9);
     }
     EXPECT_LT(centre_error(poses[n - 1], truth[n - 1]), 0.1 * before);
-    EXPECT_LT(worst, 0.25 * before);  // spread along the loop, not torn at its end
+    EXPECT_LT(worst, 0.25 * before);                   // spread along the loop, not torn at its end
     EXPECT_EQ(centre_error(poses[0], truth[0]), 0.0);  // the anchor stays
 }
 

@@ -25,7 +25,7 @@ struct RecordArgs {
     std::string camera, images, map_out, traj_out, kf_traj_out;
     double fps = 0;
     bool sequential = false;
-    bool loop_closing = false;
+    bool no_loop_closing = false;
 };
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
@@ -44,7 +44,7 @@ void run(const RecordArgs& a) {
             throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
     }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
-    slam::Recorder recorder(settings, {.sequential = a.sequential, .loop_closing = a.loop_closing});
+    slam::Recorder recorder(settings, {.sequential = a.sequential, .loop_closing = !a.no_loop_closing});
     Progress progress("record");
     const auto start = std::chrono::steady_clock::now();
     std::size_t frames = 0;
@@ -122,8 +122,8 @@ void add_record_command(CLI::App& app) {
     cmd->add_option("--kf-traj-out", a->kf_traj_out, "keyframes, TUM form");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
     cmd->add_flag("--sequential", a->sequential, "run mapping in the calling thread (repeatable results)");
-    cmd->add_flag("--loop-closing", a->loop_closing,
-                  "close loops when the walk revisits a mapped place (experimental: not yet verified on a route)");
+    cmd->add_flag("--no-loop-closing", a->no_loop_closing,
+                  "do not close loops (to measure what closing gives)");
     cmd->callback([a] { run(*a); });
 }
 
