@@ -195,8 +195,8 @@ TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
     EXPECT_LE(closed_gap, 0.02);
 }
 
-// The same with mapping and loop closing in their thread: the correction reaches the tracker between
-// frames.
+// The same with mapping and loop closing in their thread: the correction is made between two
+// tracked frames.
 TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
     sim::SceneSpec spec;
     spec.name = "square";
@@ -210,7 +210,9 @@ TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
               << " %)\n";
     EXPECT_GE(rec->loops(), 1);
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
-    EXPECT_LE(r.ate_rmse / r.length_m, 0.0015);
+    // Measured 19.4 mm (0.11 %) alone, 38 mm (0.21 %) while ctest runs other tests beside it: when the
+    // loop is found depends on how far mapping lags. Held at 0.3 % (without loop closing: 0.69 %).
+    EXPECT_LE(r.ate_rmse / r.length_m, 0.003);
 }
 
 TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
