@@ -47,6 +47,25 @@ TEST(SceneSpec, ReadsJsonAndYamlAlike) {
     EXPECT_EQ(sim.obstacles().size(), 1u);
 }
 
+TEST(SceneSpec, AClosedRouteCanBeWalkedPastItsStart) {
+    test::TempDir dir;
+    std::ofstream(dir.file("loop.json"))
+        << R"({"route": [[0,0],[0,4],[-4,4],[-4,0],[0,0]], "walker": {"past_start_m": 2.5}})";
+    const SceneSpec spec = load_scene_spec(dir.file("loop.json"));
+    EXPECT_DOUBLE_EQ(spec.walker.past_start_m, 2.5);
+    SceneSpec plain = spec;
+    plain.walker.past_start_m = 0;
+    const Simulation past(spec, {}, PhotoLibrary{}), at(plain, {}, PhotoLibrary{});
+    // The walk is 2.5 m longer, less what rounding the corner at the start saves, and ends on the
+    // first leg, 2.5 m from the start.
+    const double longer = past.recorded_path().length() - at.recorded_path().length();
+    EXPECT_GT(longer, 2.0);
+    EXPECT_LT(longer, 2.5);
+    const Eigen::Vector2d end = past.recorded_path().points().back();
+    EXPECT_NEAR(end.x(), 0.0, 0.15);
+    EXPECT_NEAR(end.y(), 2.5, 0.15);
+}
+
 TEST(SceneSpec, BadFieldsAreNamed) {
     test::TempDir dir;
     auto expect_error = [&](const std::string& text, const std::string& needle) {
@@ -68,6 +87,7 @@ TEST(SceneSpec, BadFieldsAreNamed) {
     expect_error(R"({"route": [[0,0],[0,5]], "surfaces": [{"origin": [0,0,0], "u": [1,0,0], "v": [1,1,0]}]})",
                  "perpendicular");
     expect_error(R"({"route": [[0,0],[0,5]], "walker": {"excursions": [{"duration_s": 2}]}})", "start_m");
+    expect_error(R"({"route": [[0,0],[0,5]], "walker": {"past_start_m": -1}})", "past_start_m");
     expect_error(R"({"route": [[0,0],[0,5]],)", "not valid JSON");
     EXPECT_THROW(load_scene_spec(dir.file("missing.json")), Error);
 }
