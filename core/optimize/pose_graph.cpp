@@ -93,6 +93,10 @@ bool optimize_pose_graph(std::vector<Sim3>& poses, const std::vector<PoseGraphEd
     problem.SetParameterBlockConstant(params[fixed].data());
     ceres::Solver::Options options;
     options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    // Eigen's sparse Cholesky when Ceres has it: single-threaded and dependency-free, where
+    // SuiteSparse's CHOLMOD runs OpenMP threads of its own (and TSan cannot see into libgomp).
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE))
+        options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
     options.max_num_iterations = iterations;
     options.num_threads = 1;
     ceres::Solver::Summary summary;
