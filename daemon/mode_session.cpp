@@ -53,6 +53,10 @@ class RecordSession final : public ModeSession {
         else if (r.state == slam::TrackingState::ok && last_state_ != slam::TrackingState::ok)
             a = say("record", ever_ok_ ? "Tracking again." : "Map started. Walk the route.", kInfoPriority,
                     "found");
+        if (!a && recorder_.loops() > loops_said_) {
+            loops_said_ = recorder_.loops();
+            a = say("record", "Loop closed.", kInfoPriority, "found", "short");
+        }
         ever_ok_ = ever_ok_ || r.state == slam::TrackingState::ok;
         last_state_ = r.state;
         if (a)
@@ -89,11 +93,17 @@ class RecordSession final : public ModeSession {
                (state_ == slam::TrackingState::ok ? ", tracking." : ", not tracking.");
     }
     nlohmann::json status_json() const override {
+        std::size_t keyframes = 0;
+        {
+            auto lock = recorder_.map().lock();  // the mapping thread culls keyframes meanwhile
+            keyframes = recorder_.map().keyframe_count();
+        }
         return {{"mode", "record"},
                 {"map", name_},
                 {"frames", frames_},
                 {"state", slam::to_string(state_)},
-                {"keyframes", recorder_.map().keyframe_count()},
+                {"keyframes", keyframes},
+                {"loops", recorder_.loops()},
                 {"saved_bytes", saved_bytes_},
                 {"save_error", save_error_}};
     }
@@ -107,6 +117,7 @@ class RecordSession final : public ModeSession {
     slam::TrackingState state_ = slam::TrackingState::initializing,
                         last_state_ = slam::TrackingState::initializing;
     bool ever_ok_ = false;
+    int loops_said_ = 0;
     std::uintmax_t saved_bytes_ = 0;
     std::string save_error_;
 };

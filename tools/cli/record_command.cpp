@@ -50,6 +50,7 @@ void run(const RecordArgs& a) {
     std::size_t frames = 0;
     slam::TrackingState last_state = slam::TrackingState::initializing;
     std::string last_note;
+    int loops_said = 0;
     while (auto img = seq->next()) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
             throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" +
@@ -59,6 +60,11 @@ void run(const RecordArgs& a) {
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
+        if (recorder.loops() > loops_said) {
+            loops_said = recorder.loops();
+            std::cerr << "record: frame " << r.index
+                      << ": loop closed (the walk is back at a mapped place)\n";
+        }
         // Say when the state changes, and why it is not tracking.
         if (r.state != last_state || (r.state != slam::TrackingState::ok && r.note != last_note)) {
             std::cerr << "record: frame " << r.index << " " << slam::to_string(r.state)
