@@ -28,8 +28,8 @@ KeyframeDatabase index_keyframes(const data::Map& map, const Vocabulary& vocabul
     // route order (the database is the same whatever the thread count).
     const std::vector<data::KeyframeId> order = map.keyframes_in_order();
     std::vector<BowVector> vectors(order.size());
-    const std::size_t workers =
-        std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, order.size() / 64));
+    const std::size_t workers = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1,
+                                                        std::max<std::size_t>(1, order.size() / 64));
     std::atomic<std::size_t> next{0};
     const auto work = [&] {
         for (std::size_t k; (k = next.fetch_add(1)) < order.size();)

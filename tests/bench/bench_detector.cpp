@@ -49,7 +49,8 @@ void run_bare(benchmark::State& state, const char* model) {
             cv::Mat canvas(input, CV_8UC3, cv::Scalar::all(entry.pad)), resized;
             cv::resize(image, resized, cv::Size(int(image.cols * r), int(image.rows * r)));
             resized.copyTo(canvas(cv::Rect(0, 0, resized.cols, resized.rows)));
-            blob = cv::dnn::blobFromImage(canvas, entry.scale, cv::Size(), cv::Scalar(), entry.swap_rb, false);
+            blob =
+                cv::dnn::blobFromImage(canvas, entry.scale, cv::Size(), cv::Scalar(), entry.swap_rb, false);
         } else {
             blob = cv::dnn::blobFromImage(image, entry.scale, input, cv::Scalar(), entry.swap_rb, false);
         }
