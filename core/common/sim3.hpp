@@ -33,6 +33,15 @@ struct Sim3 {
         return inv;
     }
 
+    // (this * other).apply(x) == this->apply(other.apply(x)).
+    Sim3 operator*(const Sim3& other) const {
+        Sim3 c;
+        c.scale = scale * other.scale;
+        c.rotation = rotation * other.rotation;
+        c.translation = scale * (rotation * other.translation) + translation;
+        return c;
+    }
+
     static Sim3 from_matrix(const Eigen::Matrix4d& m) {
         Sim3 s;
         const Eigen::Matrix3d sr = m.topLeftCorner<3, 3>();

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numeric>
 #include <set>
 
 #include "core/common/splitmix64.hpp"
@@ -13,14 +12,6 @@
 
 namespace blindnav::slam {
 namespace {
-
-Sim3 compose(const Sim3& a, const Sim3& b) {
-    Sim3 c;
-    c.scale = a.scale * b.scale;
-    c.rotation = a.rotation * b.rotation;
-    c.translation = a.scale * (a.rotation * b.translation) + a.translation;
-    return c;
-}
 
 Sim3 from_pose(const Eigen::Isometry3d& world_to_camera) {
     Sim3 s;
@@ -260,9 +251,7 @@ void LoopCloser::correct(const LoopClosure& closure,
         before.push_back(from_pose(map_.keyframe(id)->world_to_camera()));
     }
     std::vector<optimize::PoseGraphEdge> edges;
-    const auto relative = [&](std::size_t i, std::size_t j) {
-        return compose(before[i], before[j].inverse());
-    };
+    const auto relative = [&](std::size_t i, std::size_t j) { return before[i] * before[j].inverse(); };
     for (std::size_t k = 1; k < order.size(); ++k)
         edges.push_back({k, k - 1, relative(k, k - 1), 1.0});
     for (data::KeyframeId id : order) {
@@ -284,12 +273,11 @@ void LoopCloser::correct(const LoopClosure& closure,
         const auto ia = index.find(a);
         if (ia == index.end())
             continue;
-        const Sim3 corrected = compose(before[ia->second], closure.correction.inverse());
+        const Sim3 corrected = before[ia->second] * closure.correction.inverse();
         for (data::KeyframeId b : there) {
             const auto ib = index.find(b);
             if (ib != index.end() && ib->second != ia->second)
-                edges.push_back(
-                    {ia->second, ib->second, compose(corrected, before[ib->second].inverse()), 1.0});
+                edges.push_back({ia->second, ib->second, corrected * before[ib->second].inverse(), 1.0});
         }
     }
 

@@ -17,7 +17,6 @@
 #include <opencv2/core/mat.hpp>
 
 #include "core/camera/camera_settings.hpp"
-#include "core/common/ring_buffer.hpp"
 #include "core/data/map.hpp"
 #include "core/feature/orb_extractor.hpp"
 #include "core/slam/local_mapper.hpp"

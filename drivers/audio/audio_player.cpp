@@ -6,12 +6,6 @@
 #include <numbers>
 
 namespace blindnav::drivers {
-namespace {
-
-std::mutex g_producers;  // play() may be called from several threads; the ring has one producer
-
-}  // namespace
-
 AudioPlayer::AudioPlayer(PcmOutput& output, AudioPlayerOptions options)
     : output_(output), options_(options), thread_([this] { run(); }) {}
 
@@ -21,7 +15,7 @@ AudioPlayer::~AudioPlayer() {
 }
 
 bool AudioPlayer::play(Sound sound) {
-    std::lock_guard lock(g_producers);
+    std::lock_guard lock(producers_);
     return incoming_.push(std::move(sound));
 }
 

@@ -59,6 +59,7 @@ class AudioPlayer {
 
     PcmOutput& output_;
     AudioPlayerOptions options_;
+    std::mutex producers_;  // play() may be called from several threads; the ring has one producer
     RingBuffer<Sound> incoming_{8, Overflow::drop_oldest};
     std::atomic<bool> stop_{false}, playing_{false}, failed_{false};
     std::atomic<std::uint64_t> written_{0}, dropped_{0};

@@ -11,14 +11,23 @@
 
 namespace {
 
-void run(benchmark::State& state, const char* model) {
-    const std::string dir = std::string(BLINDNAV_SHARED_DIR) + "/models/" + model;
-    const cv::Mat image = cv::imread(std::string(BLINDNAV_SHARED_DIR) + "/photos/dog.jpg");
+// The test photo, with OpenCV's thread count set from the benchmark's argument; empty (and the
+// benchmark skipped) when ../shared is absent.
+cv::Mat prepare(benchmark::State& state) {
+    cv::Mat image = cv::imread(std::string(BLINDNAV_SHARED_DIR) + "/photos/dog.jpg");
     if (image.empty()) {
         state.SkipWithError("../shared is absent");
-        return;
+        return image;
     }
     cv::setNumThreads(static_cast<int>(state.range(0)));
+    return image;
+}
+
+void run(benchmark::State& state, const char* model) {
+    const std::string dir = std::string(BLINDNAV_SHARED_DIR) + "/models/" + model;
+    const cv::Mat image = prepare(state);
+    if (image.empty())
+        return;
     const auto manifest = blindnav::detect::load_manifest(BLINDNAV_MANIFEST);
     blindnav::detect::Detector detector(blindnav::detect::find_model(manifest, model), dir);
     detector.detect(image);  // warm-up: first inference allocates the network's buffers
@@ -29,12 +38,9 @@ void run(benchmark::State& state, const char* model) {
 // measured in the same run, so that a slow machine is not taken for a slow detector.
 void run_bare(benchmark::State& state, const char* model) {
     const std::string dir = std::string(BLINDNAV_SHARED_DIR) + "/models/" + model;
-    const cv::Mat image = cv::imread(std::string(BLINDNAV_SHARED_DIR) + "/photos/dog.jpg");
-    if (image.empty()) {
-        state.SkipWithError("../shared is absent");
+    const cv::Mat image = prepare(state);
+    if (image.empty())
         return;
-    }
-    cv::setNumThreads(static_cast<int>(state.range(0)));
     const auto manifest = blindnav::detect::load_manifest(BLINDNAV_MANIFEST);
     const auto& entry = blindnav::detect::find_model(manifest, model);
     cv::dnn::Net net = entry.format == "darknet"

@@ -144,35 +144,6 @@ void press(const DaemonProcess& d, const std::string& button, std::chrono::milli
     ASSERT_EQ(d.command("sync"), "ok");
 }
 
-struct Wav {
-    int channels = 0, rate = 0;
-    std::vector<std::int16_t> samples;
-};
-
-Wav read_wav(const std::string& path) {
-    const std::string b = test::read_file(path);
-    Wav w;
-    std::size_t p = 12;
-    while (p + 8 <= b.size()) {
-        std::uint32_t size;
-        std::memcpy(&size, b.data() + p + 4, 4);
-        if (b.compare(p, 4, "fmt ") == 0) {
-            std::uint16_t ch;
-            std::uint32_t rate;
-            std::memcpy(&ch, b.data() + p + 10, 2);
-            std::memcpy(&rate, b.data() + p + 12, 4);
-            w.channels = ch;
-            w.rate = static_cast<int>(rate);
-        } else if (b.compare(p, 4, "data") == 0) {
-            const std::size_t n = std::min<std::size_t>(size, b.size() - p - 8) / 2;
-            w.samples.resize(n);
-            std::memcpy(w.samples.data(), b.data() + p + 8, n * 2);
-        }
-        p += 8 + size + (size & 1);
-    }
-    return w;
-}
-
 class DaemonEndToEnd : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
@@ -300,7 +271,7 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
 
     // The audio that played: stereo, as long as the daemon ran, with speech in it and panned cues
     // ("Turn right" and "Off route, go right" come from the right).
-    const Wav w = read_wav(dir_->file("audio.wav"));
+    const test::Wav w = test::read_wav(dir_->file("audio.wav"));
     ASSERT_EQ(w.channels, 2);
     ASSERT_GT(w.rate, 0);
     std::size_t loud_windows = 0, right_windows = 0, centre_windows = 0;

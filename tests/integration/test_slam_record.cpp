@@ -154,14 +154,19 @@ double relative_error(const slam::Recorder& rec, const io::Trajectory& gt, std::
     return ((*eb - *ea) - truth).norm();
 }
 
-// The square as a helper records a loop: walking on past the start so that the end sees what the
-// start saw. Loop closing must find it, and the start and the revisit must then agree.
-TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
+sim::SceneSpec square_past_its_start() {
     sim::SceneSpec spec;
     spec.name = "square";
     spec.route = sim::named_route("square");
     spec.seed = 3;
     spec.walker.past_start_m = 3;
+    return spec;
+}
+
+// The square as a helper records a loop: walking on past the start so that the end sees what the
+// start saw. Loop closing must find it, and the start and the revisit must then agree.
+TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
+    const sim::SceneSpec spec = square_past_its_start();
     std::unique_ptr<slam::Recorder> closed, open;
     io::Trajectory gt;
     const RecordRun with = record_spec(spec, {.sequential = true, .loop_closing = true}, &closed, &gt);
@@ -198,11 +203,7 @@ TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
 // The same with mapping and loop closing in their thread: the correction is made between two
 // tracked frames.
 TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
-    sim::SceneSpec spec;
-    spec.name = "square";
-    spec.route = sim::named_route("square");
-    spec.seed = 3;
-    spec.walker.past_start_m = 3;
+    const sim::SceneSpec spec = square_past_its_start();
     std::unique_ptr<slam::Recorder> rec;
     const RecordRun r = record_spec(spec, {.sequential = false, .loop_closing = true}, &rec);
     std::cerr << "square past the start, threaded: loops " << rec->loops() << ", " << r.tracked << "/"

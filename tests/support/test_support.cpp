@@ -1,8 +1,10 @@
 #include "tests/support/test_support.hpp"
 
 #include <sys/wait.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -50,6 +52,32 @@ std::string read_file(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
+}
+
+Wav read_wav(const std::string& path) {
+    const std::string b = read_file(path);
+    Wav w;
+    if (b.size() < 12 || b.compare(0, 4, "RIFF") != 0 || b.compare(8, 4, "WAVE") != 0)
+        return w;
+    std::size_t p = 12;
+    while (p + 8 <= b.size()) {
+        std::uint32_t size;
+        std::memcpy(&size, b.data() + p + 4, 4);
+        if (b.compare(p, 4, "fmt ") == 0 && p + 16 <= b.size()) {
+            std::uint16_t channels;
+            std::uint32_t rate;
+            std::memcpy(&channels, b.data() + p + 10, 2);
+            std::memcpy(&rate, b.data() + p + 12, 4);
+            w.channels = channels;
+            w.rate = static_cast<int>(rate);
+        } else if (b.compare(p, 4, "data") == 0) {
+            const std::size_t n = std::min<std::size_t>(size, b.size() - p - 8) / 2;
+            w.samples.resize(n);
+            std::memcpy(w.samples.data(), b.data() + p + 8, n * 2);
+        }
+        p += 8 + size + (size & 1);
+    }
+    return w;
 }
 
 CommandResult run_command(const std::string& command, bool merge_stderr) {

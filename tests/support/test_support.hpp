@@ -1,8 +1,10 @@
 #pragma once
 // Helpers shared by the tests: temporary folders and the path of the shared real data.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace blindnav::test {
 
@@ -26,6 +28,14 @@ std::filesystem::path shared_dir();
 std::filesystem::path shared_path(const std::string& relative);
 
 std::string read_file(const std::string& path);
+
+// A WAV file as ALSA's `file` PCM writes it: its format and interleaved 16-bit samples (empty when
+// the file is not a RIFF/WAVE file).
+struct Wav {
+    int channels = 0, rate = 0;
+    std::vector<std::int16_t> samples;
+};
+Wav read_wav(const std::string& path);
 
 struct CommandResult {
     int exit_code = -1;

@@ -12,44 +12,12 @@
 #include "drivers/audio/audio_player.hpp"
 #include "drivers/audio/earcons.hpp"
 #include "drivers/audio/speech.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace blindnav::drivers {
 namespace {
 
 using namespace std::chrono_literals;
-
-struct Wav {
-    int channels = 0, rate = 0;
-    std::vector<std::int16_t> samples;  // interleaved
-};
-
-Wav read_wav(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::vector<char> b((std::istreambuf_iterator<char>(in)), {});
-    Wav w;
-    if (b.size() < 12 || std::memcmp(b.data(), "RIFF", 4) != 0 || std::memcmp(b.data() + 8, "WAVE", 4) != 0)
-        return w;
-    std::size_t p = 12;
-    while (p + 8 <= b.size()) {
-        std::uint32_t size;
-        std::memcpy(&size, b.data() + p + 4, 4);
-        const char* id = b.data() + p;
-        if (std::memcmp(id, "fmt ", 4) == 0) {
-            std::uint16_t ch;
-            std::uint32_t rate;
-            std::memcpy(&ch, b.data() + p + 10, 2);
-            std::memcpy(&rate, b.data() + p + 12, 4);
-            w.channels = ch;
-            w.rate = static_cast<int>(rate);
-        } else if (std::memcmp(id, "data", 4) == 0) {
-            const std::size_t n = std::min<std::size_t>(size, b.size() - p - 8) / 2;
-            w.samples.resize(n);
-            std::memcpy(w.samples.data(), b.data() + p + 8, n * 2);
-        }
-        p += 8 + size + (size & 1);
-    }
-    return w;
-}
 
 Clip tone(double hz, double seconds, int rate) {
     Clip c{rate, {}};
@@ -59,7 +27,7 @@ Clip tone(double hz, double seconds, int rate) {
 }
 
 // Mean absolute level of one channel over [from, to) seconds.
-double level(const Wav& w, int channel, double from, double to) {
+double level(const test::Wav& w, int channel, double from, double to) {
     const auto a = static_cast<std::size_t>(from * w.rate), b = static_cast<std::size_t>(to * w.rate);
     double sum = 0;
     std::size_t n = 0;
@@ -90,7 +58,7 @@ TEST(Audio, PansInterruptsAndKeepsTime) {
         EXPECT_EQ(player.dropped(), 1u);
         history = player.history();
     }
-    const Wav w = read_wav(wav);
+    const test::Wav w = test::read_wav(wav);
     ASSERT_EQ(w.channels, 2);
     ASSERT_EQ(w.rate, 22050);
     const double total = static_cast<double>(w.samples.size()) / 2 / w.rate;

@@ -9,14 +9,6 @@
 namespace blindnav::optimize {
 namespace {
 
-Sim3 compose(const Sim3& a, const Sim3& b) {
-    Sim3 c;
-    c.scale = a.scale * b.scale;
-    c.rotation = a.rotation * b.rotation;
-    c.translation = a.scale * (a.rotation * b.translation) + a.translation;
-    return c;
-}
-
 // World-to-camera poses of a camera walking a circle of radius 5 (40 keyframes), facing along it.
 std::vector<Sim3> circle(int n) {
     std::vector<Sim3> poses;
@@ -50,14 +42,14 @@ TEST(PoseGraph, ALoopEdgeRemovesAccumulatedDrift) {
     bias.rotation = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
     bias.scale = 1.01;
     for (int k = 1; k < n; ++k) {
-        const Sim3 measured = compose(bias, compose(truth[k], truth[k - 1].inverse()));  // S_k * S_{k-1}^-1
+        const Sim3 measured = bias * (truth[k] * truth[k - 1].inverse());  // S_k * S_{k-1}^-1
         edges.push_back({static_cast<std::size_t>(k), static_cast<std::size_t>(k - 1), measured, 1.0});
-        drifted.push_back(compose(measured, drifted.back()));
+        drifted.push_back(measured * drifted.back());
     }
     const double before = centre_error(drifted[n - 1], truth[n - 1]);
     ASSERT_GT(before, 1.0);  // the drift is large: metres over the 31 m loop
     // The loop: the last keyframe as seen from the first (the place was recognized).
-    edges.push_back({static_cast<std::size_t>(n - 1), 0, compose(truth[n - 1], truth[0].inverse()), 1.0});
+    edges.push_back({static_cast<std::size_t>(n - 1), 0, truth[n - 1] * truth[0].inverse(), 1.0});
     std::vector<Sim3> poses = drifted;
     ASSERT_TRUE(optimize_pose_graph(poses, edges, 0, 50));
     double worst = 0;
@@ -77,8 +69,8 @@ TEST(PoseGraph, AConsistentGraphStaysPut) {
     const std::vector<Sim3> truth = circle(12);
     std::vector<PoseGraphEdge> edges;
     for (std::size_t k = 1; k < truth.size(); ++k)
-        edges.push_back({k, k - 1, compose(truth[k], truth[k - 1].inverse()), 1.0});
-    edges.push_back({11, 0, compose(truth[11], truth[0].inverse()), 1.0});
+        edges.push_back({k, k - 1, truth[k] * truth[k - 1].inverse(), 1.0});
+    edges.push_back({11, 0, truth[11] * truth[0].inverse(), 1.0});
     std::vector<Sim3> poses = truth;
     ASSERT_TRUE(optimize_pose_graph(poses, edges, 0));
     for (std::size_t k = 0; k < truth.size(); ++k) {
