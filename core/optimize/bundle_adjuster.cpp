@@ -1,11 +1,27 @@
 #include "core/optimize/bundle_adjuster.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "core/optimize/reprojection_cost.hpp"
 #include "core/optimize/se3_params.hpp"
 
 namespace blindnav::optimize {
+namespace {
+
+class StopWhenAsked : public ceres::IterationCallback {
+  public:
+    explicit StopWhenAsked(const std::atomic<bool>& stop) : stop_(stop) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+        return stop_.load(std::memory_order_relaxed) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                                     : ceres::SOLVER_CONTINUE;
+    }
+
+  private:
+    const std::atomic<bool>& stop_;
+};
+
+}  // namespace
 
 bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOptions& opts) {
     std::vector<std::array<double, 6>> poses;
@@ -30,6 +46,11 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     options.linear_solver_type = ba.cameras.size() <= 60 ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
     options.max_num_iterations = opts.iterations;
     options.num_threads = 1;
+    std::optional<StopWhenAsked> stop;
+    if (opts.stop != nullptr) {
+        stop.emplace(*opts.stop);
+        options.callbacks.push_back(&*stop);
+    }
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     if (!summary.IsSolutionUsable())

@@ -2,6 +2,7 @@
 // Bundle adjustment of keyframe poses and point positions (local or global), robust (Huber), with
 // chosen keyframes held fixed; observations left with a large error are reported as outliers.
 
+#include <atomic>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -31,6 +32,9 @@ struct BaProblem {
 struct BaOptions {
     int iterations = 10;
     bool robust = true;
+    // When set (by another thread), the solve stops after its current iteration and keeps what it
+    // reached: a new keyframe is waiting, and a late adjustment is worth less than a timely keyframe.
+    const std::atomic<bool>* stop = nullptr;
 };
 
 // `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the

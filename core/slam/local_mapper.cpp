@@ -45,6 +45,7 @@ constexpr std::size_t kLocalWindow = 12;
 LocalMapper::LocalMapper(const SlamContext& context, data::Map& map) : ctx_(context), map_(map) {}
 
 void LocalMapper::process(data::KeyframeId id) {
+    interrupt_.store(false);
     auto lock = map_.lock();
     data::Keyframe* kf = map_.keyframe(id);
     if (kf == nullptr)
@@ -68,12 +69,20 @@ void LocalMapper::process(data::KeyframeId id) {
     fuse_duplicates(id);
     map_.update_covisibility(id);
     const auto t2 = clock::now();
-    // Local bundle adjustment, under the lock for now: releasing it during the solve (the tracker
-    // then places keyframes against points that move under it) made the threaded L route's ATE 2-4x
-    // worse (24-46 mm against 8-12 mm), even with the new keyframes re-aligned after the write-back.
-    PreparedBundle bundle = prepare_local_bundle(id);
-    if (solve_bundle(ctx_, bundle, 5))
-        apply_bundle(ctx_, map_, bundle);
+    // Local bundle adjustment. The solve runs without the map lock, so that tracking goes on; the
+    // result is written back under it (points and keyframes culled meanwhile are skipped).
+    if (interrupt_.load()) {
+        ++stats_.bundles_skipped;
+    } else {
+        PreparedBundle bundle = prepare_local_bundle(id);
+        lock.unlock();
+        const bool solved = solve_bundle(ctx_, bundle, 5, &interrupt_);
+        lock.lock();
+        if (interrupt_.load())
+            ++stats_.bundles_interrupted;
+        if (solved)
+            apply_bundle(ctx_, map_, bundle);
+    }
     const auto t3 = clock::now();
     cull_keyframes(id);
     const auto t4 = clock::now();

@@ -3,6 +3,7 @@
 // not hold up, triangulate new points with its covisible keyframes, run a local bundle adjustment
 // and cull keyframes whose points other keyframes already see.
 
+#include <atomic>
 #include <deque>
 
 #include "core/data/map.hpp"
@@ -16,6 +17,8 @@ struct LocalMapperStats {
     int points_created = 0;
     int points_culled = 0;
     int keyframes_culled = 0;
+    int bundles_skipped = 0;      // a keyframe was already waiting
+    int bundles_interrupted = 0;  // cut short because the tracker wanted a keyframe
     double triangulate_ms = 0, fuse_ms = 0, bundle_ms = 0, cull_ms = 0;  // totals
 };
 
@@ -23,8 +26,13 @@ class LocalMapper {
   public:
     LocalMapper(const SlamContext& context, data::Map& map);
 
-    // Processes one keyframe completely (takes the map lock while it works).
+    // Processes one keyframe (takes the map lock while it works, but not during the local bundle
+    // adjustment's solve, so that tracking goes on beside it).
     void process(data::KeyframeId keyframe);
+    // Called from the tracking thread when it wants a keyframe while mapping is busy: the running
+    // adjustment stops after its current iteration (and is skipped if it has not started), as
+    // ORB-SLAM does. Cleared when the next keyframe's processing starts.
+    void interrupt() { interrupt_.store(true); }
     const LocalMapperStats& stats() const { return stats_; }
 
   private:
@@ -38,6 +46,7 @@ class LocalMapper {
     data::Map& map_;
     std::deque<data::PointId> recent_points_;
     LocalMapperStats stats_;
+    std::atomic<bool> interrupt_{false};
 };
 
 }  // namespace blindnav::slam

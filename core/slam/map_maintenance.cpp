@@ -51,10 +51,11 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
     return out;
 }
 
-bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, int iterations) {
+bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, int iterations,
+                  const std::atomic<bool>* stop) {
     if (bundle.problem.observations.empty())
         return false;
-    return optimize::bundle_adjust(ctx.camera, bundle.problem, {iterations, true});
+    return optimize::bundle_adjust(ctx.camera, bundle.problem, {iterations, true, stop});
 }
 
 int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& bundle) {

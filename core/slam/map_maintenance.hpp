@@ -2,6 +2,7 @@
 // Bundle adjustment over the map's keyframes and points, written back with outlier observations
 // removed. Used at initialization (global) and by local mapping (local).
 
+#include <atomic>
 #include <set>
 #include <vector>
 
@@ -27,7 +28,9 @@ struct PreparedBundle {
 };
 PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
                               const std::set<data::KeyframeId>& active, data::KeyframeId gauge);
-bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations);
+// `stop`, when given, cuts the solve short (see optimize::BaOptions::stop).
+bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations,
+                  const std::atomic<bool>* stop = nullptr);
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 
 void global_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations);

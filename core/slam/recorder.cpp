@@ -22,7 +22,8 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       loop_closer_(ctx_, map_),
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
-          [this] { return options_.sequential || (!busy_.load() && queued() == 0); }) {
+          [this] { return options_.sequential || (!busy_.load() && queued() == 0); },
+          [this] { mapper_.interrupt(); }) {
     ctx_ = make_slam_context(settings, extractor_);
     if (!options_.sequential)
         thread_ = std::thread([this] { mapping_loop(); });

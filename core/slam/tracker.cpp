@@ -35,11 +35,12 @@ const char* to_string(TrackingState s) {
 
 Tracker::Tracker(const SlamContext& context, data::Map& map,
                  std::function<void(data::KeyframeId)> on_keyframe, std::function<bool()> mapping_idle,
-                 TrackerOptions options)
+                 std::function<void()> interrupt_mapping, TrackerOptions options)
     : ctx_(context),
       map_(map),
       on_keyframe_(std::move(on_keyframe)),
       mapping_idle_(std::move(mapping_idle)),
+      interrupt_mapping_(std::move(interrupt_mapping)),
       options_(options) {}
 
 TrackResult Tracker::track(Frame frame) {
@@ -281,6 +282,8 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const bool critical = inliers < 0.5 * ref_tracked;
     const bool spaced =
         since >= static_cast<std::uint64_t>(options_.min_frames_between_keyframes) || critical;
+    if (!idle && spaced && weak && interrupt_mapping_)
+        interrupt_mapping_();  // a keyframe is due: mapping's adjustment can wait
     return (timeout || (idle && spaced)) && weak;
 }
 

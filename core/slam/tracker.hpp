@@ -42,9 +42,10 @@ struct TrackerOptions {
 class Tracker {
   public:
     // `on_keyframe` receives each new keyframe (local mapping); `mapping_idle` says whether it can
-    // take one now.
+    // take one now; `interrupt_mapping` asks it to finish soon, because a keyframe is wanted.
     Tracker(const SlamContext& context, data::Map& map, std::function<void(data::KeyframeId)> on_keyframe,
-            std::function<bool()> mapping_idle, TrackerOptions options = {});
+            std::function<bool()> mapping_idle, std::function<void()> interrupt_mapping,
+            TrackerOptions options = {});
 
     TrackResult track(Frame frame);
     TrackingState state() const { return state_; }
@@ -68,6 +69,7 @@ class Tracker {
     data::Map& map_;
     std::function<void(data::KeyframeId)> on_keyframe_;
     std::function<bool()> mapping_idle_;
+    std::function<void()> interrupt_mapping_;
     TrackerOptions options_;
 
     TrackingState state_ = TrackingState::initializing;

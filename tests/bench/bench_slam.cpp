@@ -1,6 +1,9 @@
 // SLAM speed at 640x480 on one core: ORB extraction (ours, and OpenCV's ORB on the same frames as the
 // baseline measured in the same run) and localization-only tracking per frame in a recorded map.
-// Bars (issues 4 and 5): tracking median <= 13 ms at 2000 features; localization <= 15 ms.
+// Bars (issues 4 and 5): tracking median <= 13 ms at 2000 features; localization <= 15 ms;
+// threaded recording at least real time.
+#include <chrono>
+
 #include <benchmark/benchmark.h>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -87,6 +90,26 @@ void BM_RecordRoutePerFrame(benchmark::State& state) {
                             static_cast<std::int64_t>(f.record.size()));
 }
 BENCHMARK(BM_RecordRoutePerFrame)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Record mode as the daemon runs it (mapping in its thread), frames fed as fast as it takes them.
+// The bar: an N-frame walk at 30 fps is recorded in at most N/30 s, the final adjustment included;
+// `realtime` is (N/30 s) / wall time, at least 1.
+void BM_RecordRouteThreaded(benchmark::State& state) {
+    auto& f = fixture();
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        slam::Recorder rec(f.settings, {.sequential = false});
+        for (std::size_t i = 0; i < f.record.size(); ++i)
+            rec.process(f.record[i], Timestamp::from_seconds(i / 30.0));
+        rec.finish();
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        state.counters["realtime"] = static_cast<double>(f.record.size()) / 30.0 / wall;
+        benchmark::DoNotOptimize(rec.map().point_count());
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(f.record.size()));
+}
+BENCHMARK(BM_RecordRouteThreaded)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 void BM_LocalizeFrame(benchmark::State& state) {
     auto& f = fixture();

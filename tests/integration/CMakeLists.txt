@@ -16,9 +16,11 @@ blindnav_test(test_localize integration WHOLE SOURCES test_localize.cpp
 blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_verify.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_record_verify PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_record_verify blindnav)
-blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp LIBS blindnav_guidance blindnav_sim)
-blindnav_test(test_localize_routes integration SOURCES test_localize_routes.cpp
-              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_place opencv_imgproc)
+blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp ../support/guidance_score.cpp
+              LIBS blindnav_guidance blindnav_sim)
+blindnav_test(test_localize_routes integration SOURCES test_localize_routes.cpp ../support/guidance_score.cpp
+              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_place blindnav_guidance
+                   opencv_imgproc)
 blindnav_test(test_detector_models integration SOURCES test_detector_models.cpp LIBS blindnav_detect opencv_imgcodecs)
 target_compile_definitions(test_detector_models PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
 blindnav_test(test_cli_detect integration SOURCES test_cli_detect.cpp LIBS nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include "core/guidance/obstacle_distance.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
+#include "tests/support/guidance_score.hpp"
 
 namespace blindnav {
 namespace {
@@ -23,15 +24,6 @@ INSTANTIATE_TEST_SUITE_P(Routes, GuidanceOnTruth,
                          ::testing::Values(RouteCase{"straight"}, RouteCase{"L"}, RouteCase{"U"},
                                            RouteCase{"square"}, RouteCase{"zigzag"}),
                          [](const auto& info) { return std::string(info.param.route); });
-
-bool step_correct(guidance::NextStep s, double truth_deg) {
-    using guidance::NextStep;
-    if (std::abs(truth_deg) <= 10)
-        return s == NextStep::straight;
-    if (std::abs(truth_deg) >= 150)
-        return s == NextStep::turn_around || s == (truth_deg > 0 ? NextStep::right : NextStep::left);
-    return s == (truth_deg > 0 ? NextStep::right : NextStep::left);
-}
 
 TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
     sim::SceneSpec spec;
@@ -46,74 +38,26 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
         centres.push_back(geometry::to_ground(rec[i].camera_to_world.translation()));
     centres.push_back(geometry::to_ground(rec.back().camera_to_world.translation()));
     guidance::Guide guide(guidance::Route(centres), guidance::GroundFrame::world_y_up());
-    guidance::GuideOptions paper_options;
-    paper_options.method = guidance::StepMethod::paper;
     guidance::CuePolicy cues;
 
-    int clear = 0, correct = 0, paper_correct = 0;
-    std::vector<double> lateral_errors;
-    double hint = 0, walked = 0;
-    int false_alerts = 0, excursions = 0, announced_in_time = 0;
-    bool truth_off = false, alert_on = false, alert_justified = false;
-    double truth_off_since = -1, last_off_cue = -1e9;
-    bool this_excursion_announced = false;
+    test::GuidanceScore score(sim.recorded_path().length());
+    double hint = 0;
     const auto& nav = sim.samples(sim::Pass::navigate);
     for (std::size_t i = 0; i < nav.size(); ++i) {
         const sim::FrameLabel label = sim.label(nav[i].camera_to_world, hint, nullptr);
         hint = label.route_s;
-        if (i > 0)
-            walked +=
-                (nav[i].camera_to_world.translation() - nav[i - 1].camera_to_world.translation()).norm();
         const guidance::Guidance g = guide.update(nav[i].camera_to_world, guidance::PoseQuality::trusted);
         ASSERT_TRUE(g.valid);
-        lateral_errors.push_back(std::abs(g.lateral_m - label.lateral_m));
         const auto cue = cues.update(nav[i].t, guidance::PoseQuality::trusted, g, std::nullopt);
-        // Next step, where the truth is clear and the walk is not at its very end.
-        if (label.route_s < sim.recorded_path().length() - 2.0 &&
-            (std::abs(label.angle_to_route_deg) <= 10 || std::abs(label.angle_to_route_deg) >= 35)) {
-            ++clear;
-            correct += step_correct(g.next_step, label.angle_to_route_deg);
-            paper_correct += step_correct(g.paper_step, label.angle_to_route_deg);
-        }
-        // Off-route: each true excursion beyond 0.60 m announced (a cue) within 0.5 s. A cue a moment
-        // before the truth crosses 0.60 m (our route is a few cm off the labels') counts for it.
-        if (cue && cue->kind == guidance::CueKind::off_route)
-            last_off_cue = nav[i].t;
-        if (label.off_route && !truth_off) {
-            ++excursions;
-            truth_off_since = nav[i].t;
-            this_excursion_announced = nav[i].t - last_off_cue <= 1.0;
-            announced_in_time += this_excursion_announced;
-        }
-        truth_off = label.off_route;
-        if (cue && cue->kind == guidance::CueKind::off_route && truth_off_since >= 0 &&
-            !this_excursion_announced) {
-            this_excursion_announced = true;
-            if (nav[i].t - truth_off_since <= 0.5)
-                ++announced_in_time;
-        }
-        // False alert: an alert episode during which the truth never went beyond 0.60 m.
-        if (g.off_route && !alert_on)
-            alert_justified = false;
-        if (g.off_route && label.lateral_m > 0.60)
-            alert_justified = true;
-        if (!g.off_route && alert_on && !alert_justified)
-            ++false_alerts;
-        alert_on = g.off_route;
+        score.add(nav[i].t, label, nav[i].camera_to_world.translation(), g, cue);
     }
-    std::sort(lateral_errors.begin(), lateral_errors.end());
-    const double step_rate = static_cast<double>(correct) / clear,
-                 paper_rate = static_cast<double>(paper_correct) / clear;
-    std::cerr << GetParam().route << ": next step " << 100 * step_rate << " % (paper rule "
-              << 100 * paper_rate << " %) of " << clear << " clear frames; lateral error median "
-              << lateral_errors[lateral_errors.size() / 2] * 100 << " cm; " << announced_in_time << "/"
-              << excursions << " excursions announced within 0.5 s; " << false_alerts << " false alerts in "
-              << walked << " m\n";
-    EXPECT_GE(step_rate, 0.98);
-    EXPECT_LE(lateral_errors[lateral_errors.size() / 2], 0.10);
-    EXPECT_GT(excursions, 0);
-    EXPECT_EQ(announced_in_time, excursions);
-    EXPECT_LE(false_alerts, static_cast<int>(std::floor(walked / 100.0)));
+    const test::GuidanceResult r = score.result();
+    std::cerr << GetParam().route << ": " << r.summary() << "\n";
+    EXPECT_GE(r.step_rate(), 0.98);
+    EXPECT_LE(r.lateral_error_median_m, 0.10);
+    EXPECT_GT(r.excursions, 0);
+    EXPECT_EQ(r.announced_in_time, r.excursions);
+    EXPECT_LE(r.false_alerts, static_cast<int>(std::floor(r.walked_m / 100.0)));
 }
 
 TEST(Guide, WithoutATrustedPoseItSaysNothingAboutTheRoute) {

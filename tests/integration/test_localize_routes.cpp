@@ -1,15 +1,21 @@
-// Localization bars on every synthetic route: the navigate pass in the map its record pass built.
+// Localization bars on every synthetic route: the navigate pass in the map its record pass built,
+// and guidance on the real pipeline (localized poses, the map's own floor and scale) scored against
+// the simulator's labels beside guidance on the ground-truth poses of the same frames.
 #include <algorithm>
+#include <cmath>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/eval/trajectory_error.hpp"
+#include "core/geometry/ground_plane.hpp"
+#include "core/guidance/ground_frame.hpp"
 #include "core/place/map_places.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
 #include "core/slam/recorder.hpp"
+#include "tests/support/guidance_score.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace blindnav {
@@ -58,6 +64,24 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
     rec.map().drop_unmatched_features();
     slam::Localizer localizer(settings, rec.map(), place::train_vocabulary(rec.map()));
 
+    // Guidance on the pipeline: the route from the map's keyframes, its floor and eye-height scale.
+    std::string why;
+    const auto ground = guidance::ground_frame_from_eye_height(rec.map(), 1.6, &why);  // the walker's eyes
+    ASSERT_TRUE(ground.has_value()) << why;
+    std::vector<Eigen::Vector2d> route_points;
+    for (data::KeyframeId id : rec.map().keyframes_in_order())
+        route_points.push_back(ground->to_ground(rec.map().keyframe(id)->centre()));
+    guidance::Guide pipeline_guide(guidance::Route(route_points), *ground);
+    // Beside it, the same on the ground-truth poses (the route from the record pass's true centres).
+    std::vector<Eigen::Vector2d> true_points;
+    for (std::size_t i = 0; i < gt.size(); i += 6)
+        true_points.push_back(geometry::to_ground(gt[i].camera_to_world.translation()));
+    guidance::Guide truth_guide(guidance::Route(true_points), guidance::GroundFrame::world_y_up());
+    guidance::CuePolicy pipeline_cues, truth_cues;
+    test::GuidanceScore pipeline_score(sim.recorded_path().length()),
+        truth_score(sim.recorded_path().length());
+    double hint = 0;
+
     std::size_t frames = 0, localized = 0, wrongly_trusted = 0;
     double first_fix = -1;
     std::vector<double> errors;
@@ -67,6 +91,18 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
         const slam::LocalizationResult r = localizer.process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
         ++frames;
         ms.push_back(r.ms);
+        const sim::FrameLabel label = sim.label(f.camera_to_world, hint, nullptr);
+        hint = label.route_s;
+        const auto quality = r.state == slam::LocalizationState::localized ? guidance::PoseQuality::trusted
+                             : r.state == slam::LocalizationState::lost
+                                 ? guidance::PoseQuality::lost
+                                 : guidance::PoseQuality::low_confidence;
+        const guidance::Guidance g = pipeline_guide.update(r.world_to_camera.inverse(), quality);
+        pipeline_score.add(f.t, label, f.camera_to_world.translation(), g,
+                           pipeline_cues.update(f.t, quality, g, std::nullopt));
+        const guidance::Guidance tg = truth_guide.update(f.camera_to_world, guidance::PoseQuality::trusted);
+        truth_score.add(f.t, label, f.camera_to_world.translation(), tg,
+                        truth_cues.update(f.t, guidance::PoseQuality::trusted, tg, std::nullopt));
         if (r.state != slam::LocalizationState::localized)
             continue;
         ++localized;
@@ -90,6 +126,16 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
     EXPECT_LE(median, GetParam().max_median_m);
     EXPECT_LE(p95, GetParam().max_p95_m);
     EXPECT_EQ(wrongly_trusted, 0u);
+
+    // Guidance: the bars on the pipeline; ground truth is reported beside it.
+    const test::GuidanceResult p = pipeline_score.result(), t = truth_score.result();
+    std::cerr << GetParam().route << " guidance, pipeline: " << p.summary() << "\n"
+              << GetParam().route << " guidance, true poses: " << t.summary() << "\n";
+    EXPECT_GE(p.step_rate(), 0.98);
+    EXPECT_LE(p.lateral_error_median_m, 0.10);
+    EXPECT_GT(p.excursions, 0);
+    EXPECT_EQ(p.announced_in_time, p.excursions);
+    EXPECT_LE(p.false_alerts, static_cast<int>(std::floor(p.walked_m / 100.0)));
 }
 
 }  // namespace

@@ -112,7 +112,8 @@ void run(const RecordArgs& a) {
               << "); mapping " << m.keyframes_processed << " keyframes: triangulate " << m.triangulate_ms
               << " ms, fuse " << m.fuse_ms << " ms, bundle adjustment " << m.bundle_ms << " ms, culling "
               << m.cull_ms << " ms in total; " << m.points_created << " points created, " << m.points_culled
-              << " culled, " << m.keyframes_culled << " keyframes culled\n";
+              << " culled, " << m.keyframes_culled << " keyframes culled; local adjustments skipped "
+              << m.bundles_skipped << ", cut short " << m.bundles_interrupted << "\n";
     std::cout << j.dump() << std::endl;
 }
 
