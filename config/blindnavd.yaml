@@ -50,6 +50,8 @@ guidance:
   back_on_route_m: 0.45        # and say "back on route" below this
   warn_distance_m: 2.5         # obstacles on the path nearer than this are announced
   method: heading              # heading (default) | paper (the published method's rule)
+  directions: words            # how turns are said: words ("turn left") | clock ("turn to 9 o'clock") | degrees
+  turn_ahead_m: 4.0            # a turn of the route is announced once this far ahead
 
 detector:
   model: none                  # a models/manifest.json name (e.g. yolo-fastest-1.1-xl), or none

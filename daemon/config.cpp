@@ -208,12 +208,16 @@ DaemonConfig parse_config(const std::string& text, const std::string& origin, co
     }
 
     const YAML::Node gd = root["guidance"];
-    r.only(gd, "guidance", {"eye_height_m", "off_route_m", "back_on_route_m", "warn_distance_m", "method"});
+    r.only(gd, "guidance",
+           {"eye_height_m", "off_route_m", "back_on_route_m", "warn_distance_m", "method", "directions",
+            "turn_ahead_m"});
     r.range(gd, "guidance", "eye_height_m", 0.5, 2.5, &c.guidance.eye_height_m);
     r.range(gd, "guidance", "off_route_m", 0.2, 3.0, &c.guidance.off_route_m);
     r.range(gd, "guidance", "back_on_route_m", 0.1, 3.0, &c.guidance.back_on_route_m);
     r.range(gd, "guidance", "warn_distance_m", 0.5, 10.0, &c.guidance.warn_distance_m);
     r.one_of(gd, "guidance", "method", {"heading", "paper"}, &c.guidance.method);
+    r.one_of(gd, "guidance", "directions", {"words", "clock", "degrees"}, &c.guidance.directions);
+    r.range(gd, "guidance", "turn_ahead_m", 2.0, 15.0, &c.guidance.turn_ahead_m);
     if (c.guidance.back_on_route_m >= c.guidance.off_route_m)
         r.fail("guidance.back_on_route_m", "must be below guidance.off_route_m (hysteresis)");
 

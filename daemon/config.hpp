@@ -59,7 +59,9 @@ struct GuidanceConfig {
     double eye_height_m = 1.6;
     double off_route_m = 0.60, back_on_route_m = 0.45;
     double warn_distance_m = 2.5;
-    std::string method = "heading";  // heading | paper
+    std::string method = "heading";    // heading | paper
+    std::string directions = "words";  // words | clock | degrees: how a turn is said
+    double turn_ahead_m = 4.0;         // a route's turn is announced this far ahead
 };
 
 struct DetectorConfig {

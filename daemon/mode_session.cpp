@@ -249,6 +249,8 @@ class NavigateSession final : public ModeSession {
         o.guide.back_on_route_m = g.back_on_route_m;
         o.guide.method = g.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
         o.warn_distance_m = g.warn_distance_m;
+        o.cues.directions = *guidance::direction_words_from(g.directions);  // validated by the config
+        o.cues.turn_ahead_m = g.turn_ahead_m;
         return o;
     }
 

@@ -37,24 +37,82 @@ std::string metres(double m) {
     return std::to_string(static_cast<int>(std::lround(m))) + (std::lround(m) == 1 ? " metre" : " metres");
 }
 
-std::optional<Cue> turn_cue(NextStep s, double t) {
+std::string capitalized(std::string s) {
+    if (!s.empty() && s[0] >= 'a' && s[0] <= 'z')
+        s[0] = static_cast<char>(s[0] - 'a' + 'A');
+    return s;
+}
+
+std::optional<Cue> turn_cue(NextStep s, double angle_deg, DirectionWords words, double t) {
+    // The words follow the classification (what the user must do); clock and degrees give the angle.
+    auto said = [&](double fallback_deg, bool slight) {
+        const double a = (angle_deg > 0) == (fallback_deg > 0) ? angle_deg : fallback_deg;
+        return capitalized(say_turn(words == DirectionWords::words ? fallback_deg : a, words, slight));
+    };
     switch (s) {
         case NextStep::left:
-            return make(CueKind::turn, t, "Turn left", "turn_left", "left_double");
+            return make(CueKind::turn, t, said(-90, false), "turn_left", "left_double");
         case NextStep::right:
-            return make(CueKind::turn, t, "Turn right", "turn_right", "right_double");
+            return make(CueKind::turn, t, said(90, false), "turn_right", "right_double");
         case NextStep::slight_left:
-            return make(CueKind::turn, t, "Bear left", "bear_left", "left_single");
+            return make(CueKind::turn, t, said(-30, true), "bear_left", "left_single");
         case NextStep::slight_right:
-            return make(CueKind::turn, t, "Bear right", "bear_right", "right_single");
+            return make(CueKind::turn, t, said(30, true), "bear_right", "right_single");
         case NextStep::turn_around:
-            return make(CueKind::turn, t, "Turn around", "turn_around", "both_long");
+            return make(CueKind::turn, t, said(angle_deg >= 0 ? 180 : -180, false), "turn_around",
+                        "both_long");
         default:
             return std::nullopt;
     }
 }
 
 }  // namespace
+
+const char* to_string(DirectionWords w) {
+    switch (w) {
+        case DirectionWords::words:
+            return "words";
+        case DirectionWords::clock:
+            return "clock";
+        case DirectionWords::degrees:
+            return "degrees";
+    }
+    return "words";
+}
+
+std::optional<DirectionWords> direction_words_from(const std::string& name) {
+    for (DirectionWords w : {DirectionWords::words, DirectionWords::clock, DirectionWords::degrees}) {
+        if (name == to_string(w))
+            return w;
+    }
+    return std::nullopt;
+}
+
+std::string say_turn(double angle_deg, DirectionWords words, bool slight) {
+    const char* verb = slight ? "bear" : "turn";
+    const double m = std::abs(angle_deg);
+    switch (words) {
+        case DirectionWords::clock: {
+            // Straight ahead is 12 o'clock, right 3, behind 6, left 9.
+            int hour = static_cast<int>(std::lround(angle_deg / 30.0)) % 12;
+            if (hour <= 0)
+                hour += 12;
+            return std::string(verb) + " to " + std::to_string(hour) + " o'clock";
+        }
+        case DirectionWords::degrees: {
+            if (m >= 165)
+                return "turn around";
+            const long rounded = std::lround(m / 10.0) * 10;  // a walker cannot turn finer than that
+            return std::string(verb) + (angle_deg > 0 ? " right " : " left ") + std::to_string(rounded) +
+                   " degrees";
+        }
+        case DirectionWords::words:
+            break;
+    }
+    if (m >= 150)
+        return "turn around";
+    return std::string(verb) + (angle_deg > 0 ? " right" : " left");
+}
 
 const char* to_string(CueKind k) {
     switch (k) {
@@ -99,6 +157,7 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
                                      const std::optional<ObstacleWarning>& obstacle) {
     // Candidates in order of urgency; the first one that is due wins this frame.
     std::optional<Cue> pick;
+    double turn_ahead_offered = -1;
     auto offer = [&](std::optional<Cue> c) {
         if (!pick && c)
             pick = std::move(c);
@@ -145,9 +204,23 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             (pending_step_ == NextStep::straight || due(CueKind::turn, t))) {
             if (pending_step_ == NextStep::straight) {
                 said_step_ = NextStep::straight;  // silence is "keep going"
-            } else if (auto c = turn_cue(pending_step_, t)) {
+            } else if (auto c = turn_cue(pending_step_, g.heading_error_deg, options_.directions, t)) {
                 offer(c);
             }
+        }
+        // The route's next turn, once, a few metres ahead: time to slow down and find the corner.
+        if (!g.off_route && g.turn_ahead && g.turn_ahead->s != announced_turn_s_ &&
+            g.turn_ahead->distance_m <= options_.turn_ahead_m &&
+            g.turn_ahead->distance_m >= options_.turn_ahead_min_m) {
+            const TurnAhead& ahead = *g.turn_ahead;
+            const bool slight = std::abs(ahead.angle_deg) < 45;
+            Cue c = make(CueKind::turn, t,
+                         "In " + metres(ahead.distance_m) + ", " +
+                             say_turn(ahead.angle_deg, options_.directions, slight),
+                         "turn_ahead", "none");
+            c.pan = ahead.angle_deg > 0 ? 0.5 : -0.5;  // a hint of the side, softer than the turn itself
+            offer(c);
+            turn_ahead_offered = ahead.s;
         }
         if (next_progress_s_ < 0)
             next_progress_s_ = g.route_s + options_.progress_every_m;
@@ -168,8 +241,12 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             off_route_ = false;
         if (played->kind == CueKind::arrived)
             arrived_ = true;
-        if (played->kind == CueKind::turn)
+        if (played->kind == CueKind::turn && played->earcon == "turn_ahead") {
+            announced_turn_s_ = turn_ahead_offered;
+            last_time_[static_cast<int>(CueKind::turn)] = -1e9;  // the turn itself may follow soon
+        } else if (played->kind == CueKind::turn) {
             said_step_ = pending_step_;
+        }
         if (played->kind == CueKind::progress)
             next_progress_s_ = g.route_s + options_.progress_every_m;
     }

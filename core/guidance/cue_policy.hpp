@@ -29,11 +29,26 @@ struct ObstacleWarning {
     double distance_m = 0;
 };
 
+// How a direction is said: "turn left", "turn to 9 o'clock" or "turn left 90 degrees" (route
+// apps for blind users offer all three; some users think in clock faces).
+enum class DirectionWords { words, clock, degrees };
+const char* to_string(DirectionWords words);
+std::optional<DirectionWords> direction_words_from(const std::string& name);
+
+// The spoken words for a change of direction (degrees, > 0 right) in the chosen style, starting with
+// a verb in lower case: "turn left", "bear to 11 o'clock", "turn right 90 degrees", "turn around".
+std::string say_turn(double angle_deg, DirectionWords words, bool slight);
+
 struct CuePolicyOptions {
     double repeat_interval_s = 4.0;  // the same kind again at most this often
     double progress_every_m = 10.0;
     int turn_confirm_frames = 6;  // a turn is said once it holds this many frames (0.2 s)
     double speech_seconds_per_char = 0.065;
+    DirectionWords directions = DirectionWords::words;
+    // A turn of the route is announced once when it is this far ahead ("In 4 metres, turn left"),
+    // unless it is already nearer than turn_ahead_min_m (the turn itself is then said).
+    double turn_ahead_m = 4.0;
+    double turn_ahead_min_m = 2.0;
 };
 
 class CuePolicy {
@@ -59,6 +74,7 @@ class CuePolicy {
     NextStep pending_step_ = NextStep::unknown, said_step_ = NextStep::straight;
     int pending_frames_ = 0;
     double next_progress_s_ = -1;
+    double announced_turn_s_ = -1;  // the turn announced ahead (its place along the route)
 };
 
 }  // namespace blindnav::guidance

@@ -94,6 +94,12 @@ Guidance Guide::update(const Eigen::Isometry3d& camera_to_world, PoseQuality qua
     out.heading_error_deg =
         to_target.norm() < 1e-6 ? 0.0 : geometry::signed_angle_right(heading, to_target) * 180 / M_PI;
     out.paper_step = paper_rule(g, p.arc_length);
+    for (const TurnPoint& turn : route_.turn_points()) {
+        if (turn.s > p.arc_length) {
+            out.turn_ahead = TurnAhead{turn.s, turn.s - p.arc_length, turn.angle_deg};
+            break;
+        }
+    }
     out.arrived = out.route_left < options_.arrive_m;
     if (out.arrived) {
         out.next_step = NextStep::arrived;

@@ -3,6 +3,7 @@
 // whether they have arrived. It holds the little state guidance needs (progress along the route,
 // the off-route hysteresis) and never guesses: without a trusted pose it says so.
 
+#include <optional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -35,6 +36,12 @@ struct GuideOptions {
     StepMethod method = StepMethod::heading;
 };
 
+struct TurnAhead {
+    double s = 0;           // where the turn is along the route, metres (identifies it)
+    double distance_m = 0;  // from the user, along the route
+    double angle_deg = 0;   // > 0 right
+};
+
 struct Guidance {
     bool valid = false;                                  // a trusted pose was given
     Eigen::Vector2d position = Eigen::Vector2d::Zero();  // ground, metres
@@ -46,6 +53,7 @@ struct Guidance {
     NextStep next_step = NextStep::unknown;
     NextStep paper_step = NextStep::unknown;  // the paper's rule, always computed beside
     bool arrived = false;
+    std::optional<TurnAhead> turn_ahead;  // the route's next turn, if any is left
 };
 
 class Guide {

@@ -47,6 +47,8 @@ Clip make_earcon(const std::string& id, int rate) {
         return tones({{330, 0.18, 0.05}, {330, 0.18, 0.0}}, rate, 0.7);
     if (id == "turn_left" || id == "turn_right" || id == "turn_around")
         return tones({{660, 0.08, 0.03}, {660, 0.08, 0.0}}, rate, 0.5);
+    if (id == "turn_ahead")  // a turn is coming: soft, rising
+        return tones({{523, 0.06, 0.02}, {659, 0.06, 0.0}}, rate, 0.35);
     if (id == "bear_left" || id == "bear_right")
         return tones({{660, 0.08, 0.0}}, rate, 0.5);
     if (id == "arrived")

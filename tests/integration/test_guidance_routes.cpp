@@ -2,6 +2,9 @@
 // camera centres, the navigate pass's exact poses fed in, the results checked against the
 // simulator's labels (computed from its own geometry) and against the bars.
 #include <cmath>
+#include <map>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -41,6 +44,13 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
     guidance::CuePolicy cues;
 
     test::GuidanceScore score(sim.recorded_path().length());
+    struct Announced {
+        Eigen::Vector2d where;
+        std::string text;
+    };
+    std::vector<Announced> turns_ahead;
+    std::map<double, int> announced_turn;  // by the turn's place along the route
+    std::set<double> eligible_turn;
     double hint = 0;
     const auto& nav = sim.samples(sim::Pass::navigate);
     for (std::size_t i = 0; i < nav.size(); ++i) {
@@ -50,6 +60,57 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
         ASSERT_TRUE(g.valid);
         const auto cue = cues.update(nav[i].t, guidance::PoseQuality::trusted, g, std::nullopt);
         score.add(nav[i].t, label, nav[i].camera_to_world.translation(), g, cue);
+        if (cue && cue->earcon == "turn_ahead") {
+            turns_ahead.push_back({geometry::to_ground(nav[i].camera_to_world.translation()), cue->text});
+            ++announced_turn[g.turn_ahead->s];
+        }
+        // A turn must be announced if the walker was on the route somewhere 2.2-3.8 m before it (an
+        // excursion there is said instead, and the turn itself follows).
+        if (g.turn_ahead && !g.off_route && g.turn_ahead->distance_m >= 2.2 &&
+            g.turn_ahead->distance_m <= 3.8)
+            eligible_turn.insert(g.turn_ahead->s);
+    }
+    // Turns announced ahead, against the route's true corners: every corner of 60 degrees or more
+    // once, 1.5-5 m before it, on the right side; no announcement ever names the wrong side of the
+    // corner it comes before.
+    const std::vector<Eigen::Vector2d> corners = sim::named_route(GetParam().route);
+    std::vector<int> announced(corners.size(), 0);
+    for (const Announced& a : turns_ahead) {
+        std::cerr << GetParam().route << ": \"" << a.text << "\" at (" << a.where.transpose() << ")\n";
+        // The corner it is about: of those ahead of where it was said, the one nearest the distance
+        // it names ("In 4 metres, ...").
+        ASSERT_EQ(a.text.rfind("In ", 0), 0u) << a.text;
+        const double named = std::stod(a.text.substr(3));
+        std::size_t best = 0;
+        double best_gap = 1e9;
+        for (std::size_t c = 1; c + 1 < corners.size(); ++c) {
+            const Eigen::Vector2d in = corners[c] - corners[c - 1];
+            const double gap = std::abs((corners[c] - a.where).norm() - named);
+            if ((corners[c] - a.where).dot(in) > 0 && gap < best_gap) {
+                best_gap = gap;
+                best = c;
+            }
+        }
+        ASSERT_GT(best, 0u) << a.text;
+        const double angle = geometry::signed_angle_right(corners[best] - corners[best - 1],
+                                                          corners[best + 1] - corners[best]);
+        const bool says_right = a.text.find("right") != std::string::npos;
+        EXPECT_EQ(says_right, angle > 0) << a.text;
+        EXPECT_LE(best_gap, 1.0) << a.text;
+        EXPECT_GE(named, 2.0) << a.text;
+        EXPECT_LE(named, 4.0) << a.text;
+        ++announced[best];
+    }
+    for (int n : announced)
+        EXPECT_LE(n, 1);
+    for (double s : eligible_turn)
+        EXPECT_EQ(announced_turn[s], 1) << "the turn at " << s << " m";
+    for (const auto& [s, n] : announced_turn)
+        EXPECT_EQ(n, 1) << "the turn at " << s << " m";
+    // Every corner of 60 degrees or more on L and U (no excursion near them) is announced.
+    if (GetParam().route == std::string("L") || GetParam().route == std::string("U")) {
+        for (std::size_t c = 1; c + 1 < corners.size(); ++c)
+            EXPECT_EQ(announced[c], 1) << "corner " << c;
     }
     const test::GuidanceResult r = score.result();
     std::cerr << GetParam().route << ": " << r.summary() << "\n";
@@ -116,6 +177,89 @@ TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
     const auto found = cues.update(6.0, guidance::PoseQuality::trusted, g, std::nullopt);
     ASSERT_TRUE(found.has_value());
     EXPECT_EQ(found->kind, guidance::CueKind::relocalized);
+}
+
+// Turns said three ways. Clock face: ahead is 12, right 3, behind 6, left 9, rounded to the hour;
+// degrees rounded to 10; plain words say only the side.
+TEST(CuePolicy, DirectionsInWordsClockFaceOrDegrees) {
+    using guidance::DirectionWords;
+    EXPECT_EQ(guidance::say_turn(-90, DirectionWords::words, false), "turn left");
+    EXPECT_EQ(guidance::say_turn(28, DirectionWords::words, true), "bear right");
+    EXPECT_EQ(guidance::say_turn(170, DirectionWords::words, false), "turn around");
+    EXPECT_EQ(guidance::say_turn(-90, DirectionWords::clock, false), "turn to 9 o'clock");
+    EXPECT_EQ(guidance::say_turn(90, DirectionWords::clock, false), "turn to 3 o'clock");
+    EXPECT_EQ(guidance::say_turn(-25, DirectionWords::clock, true), "bear to 11 o'clock");
+    EXPECT_EQ(guidance::say_turn(50, DirectionWords::clock, false), "turn to 2 o'clock");
+    EXPECT_EQ(guidance::say_turn(-178, DirectionWords::clock, false), "turn to 6 o'clock");
+    EXPECT_EQ(guidance::say_turn(4, DirectionWords::clock, true), "bear to 12 o'clock");
+    EXPECT_EQ(guidance::say_turn(-87, DirectionWords::degrees, false), "turn left 90 degrees");
+    EXPECT_EQ(guidance::say_turn(42, DirectionWords::degrees, false), "turn right 40 degrees");
+    EXPECT_EQ(guidance::say_turn(171, DirectionWords::degrees, false), "turn around");
+    EXPECT_EQ(guidance::direction_words_from("clock"), DirectionWords::clock);
+    EXPECT_FALSE(guidance::direction_words_from("compass").has_value());
+
+    // The turn cue itself follows the chosen style: facing +z with the route going off to -x (right).
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 0.1}, {-5, 0.1}}, {.smoothing_half_window = 0}),
+                          guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+    pose.translation() = Eigen::Vector3d(0, 1.6, 0.1);
+    guidance::CuePolicyOptions clock;
+    clock.directions = DirectionWords::clock;
+    guidance::CuePolicy cues(clock);
+    std::optional<guidance::Cue> said;
+    for (int i = 0; i < 10 && !said; ++i)
+        said = cues.update(i / 30.0, guidance::PoseQuality::trusted,
+                           guide.update(pose, guidance::PoseQuality::trusted), std::nullopt);
+    ASSERT_TRUE(said.has_value());
+    EXPECT_EQ(said->text, "Turn to 3 o'clock");
+    EXPECT_GT(said->pan, 0);
+}
+
+// A walked corner leaves two or three vertices after simplification: they make one turn, at the
+// corner, of the corner's angle; a gentle bend is not a turn.
+TEST(Route, TurnPointsOfARoundedCorner) {
+    std::vector<Eigen::Vector2d> pts;
+    for (double z = 0; z < 5.0; z += 0.3)
+        pts.emplace_back(0, z);
+    for (int k = 0; k <= 6; ++k) {  // quarter circle of radius 1 m, turning right (towards -x)
+        const double a = k * M_PI / 12;
+        pts.emplace_back(-1 + std::cos(a), 5 + std::sin(a));
+    }
+    for (double x = -1.3; x > -6.0; x -= 0.3)
+        pts.emplace_back(x, 6);
+    for (double x = -6.0, z = 6.0; x > -12.0; x -= 0.3, z += 0.3 * std::tan(10 * M_PI / 180))
+        pts.emplace_back(x, z);  // then a 10 degree bend to the right... of the route's own heading
+    const guidance::Route route(pts, {.smoothing_half_window = 0});
+    ASSERT_EQ(route.turn_points().size(), 1u);
+    const guidance::TurnPoint& t = route.turn_points()[0];
+    EXPECT_NEAR(t.angle_deg, 90, 8);
+    EXPECT_NEAR(t.s, 5.0 + M_PI / 4, 0.6);  // the middle of the arc
+}
+
+// A turn of the route is announced once, a few metres ahead, and the turn itself still follows.
+TEST(CuePolicy, ATurnIsAnnouncedAheadThenSaid) {
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 6}, {-5, 6}}, {.smoothing_half_window = 0}),
+                          guidance::GroundFrame::world_y_up());
+    guidance::CuePolicy cues;
+    std::vector<std::pair<double, std::string>> said;  // (z, text)
+    for (int i = 0; i <= 200; ++i) {
+        const double z = i * 0.03;  // walking along +z at 0.9 m/s up to the corner
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+        pose.translation() = Eigen::Vector3d(0, 1.6, z);
+        const auto g = guide.update(pose, guidance::PoseQuality::trusted);
+        if (auto c = cues.update(i / 30.0, guidance::PoseQuality::trusted, g, std::nullopt))
+            said.emplace_back(z, c->text);
+    }
+    ASSERT_GE(said.size(), 2u);
+    EXPECT_EQ(said[0].second, "In 4 metres, turn right");
+    EXPECT_NEAR(said[0].first, 2.0, 0.1);
+    // The turn itself near the corner ("Bear right" first when the look-ahead only starts to see it).
+    EXPECT_TRUE(said[1].second == "Turn right" || said[1].second == "Bear right") << said[1].second;
+    EXPECT_GT(said[1].first, 4.0);
+    for (std::size_t i = 2; i < said.size(); ++i)
+        EXPECT_EQ(said[i].second.find("In "), std::string::npos) << "announced twice";
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ TEST(Speech, SynthesizesOnceAndCaches) {
 
 TEST(Earcons, UrgentOnesAreDistinctAndShort) {
     for (const char* id :
-         {"obstacle", "lost", "found", "off_route", "turn_left", "arrived", "mode", "error"}) {
+         {"obstacle", "lost", "found", "off_route", "turn_left", "turn_ahead", "arrived", "mode", "error"}) {
         const Clip c = make_earcon(id, 22050);
         EXPECT_GT(c.seconds(), 0.02) << id;
         EXPECT_LT(c.seconds(), 0.6) << id;

@@ -27,6 +27,7 @@ namespace {
 
 struct NavigateArgs {
     std::string camera, map, images, events_out, detector = "none", method = "heading";
+    std::string directions = "words";
     double eye_height = 1.6;
     double warn_m = 2.5;
     int detect_every = 3;
@@ -53,6 +54,7 @@ void run(const NavigateArgs& a) {
     session::NavigationOptions options;
     options.guide.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
     options.warn_distance_m = a.warn_m;
+    options.cues.directions = *guidance::direction_words_from(a.directions);  // checked by CLI11
     session::NavigationSession navigation(*loaded, std::move(geometry), options);
     const guidance::Route& route = navigation.guide().route();
     std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2
@@ -129,6 +131,8 @@ void add_navigate_command(CLI::App& app) {
     cmd->add_option("--detect-every", a->detect_every, "run the detector on every N-th frame");
     cmd->add_option("--method", a->method, "next-step method: heading (default) or paper")
         ->check(CLI::IsMember({"heading", "paper"}));
+    cmd->add_option("--directions", a->directions, "how turns are said: words (default), clock or degrees")
+        ->check(CLI::IsMember({"words", "clock", "degrees"}));
     cmd->add_flag("--reverse", a->reverse, "walk the route backwards");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
     cmd->callback([a] { run(*a); });
