@@ -197,8 +197,10 @@ class NavigateSession final : public ModeSession {
         : map_(std::move(map)),
           name_(std::move(name)),
           with_detector_(with_detector),
-          navigation_(*map_, session::route_geometry(*map_->file.map, guidance.eye_height_m, reverse, name_),
-                      options(guidance)),
+          navigation_(
+              *map_,
+              session::route_geometry(*map_->file.map, guidance.eye_height_m, reverse, name_, map_->scale),
+              options(guidance)),
           metres_per_unit_(navigation_.ground().metres_per_unit()) {}
 
     const char* mode() const override { return "navigate"; }

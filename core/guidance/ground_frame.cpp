@@ -141,16 +141,33 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason) {
     return best;
 }
 
+namespace {
+
+// Up from the floor, origin at the first keyframe's foot point.
+GroundFrame frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit) {
+    const data::Keyframe* first = map.keyframe(map.keyframes_in_order().front());
+    const Eigen::Vector3d c = first->centre();
+    const Eigen::Vector3d origin = c - floor.plane.signed_distance(c) * floor.plane.normal;
+    const Eigen::Vector3d a = first->camera_to_world().linear().col(0);
+    return GroundFrame(origin, floor.plane.normal, a, metres_per_unit);
+}
+
+}  // namespace
+
 std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,
                                                         std::string* reason) {
     const auto floor = fit_floor(map, reason);
     if (!floor)
         return std::nullopt;
-    const data::Keyframe* first = map.keyframe(map.keyframes_in_order().front());
-    const Eigen::Vector3d c = first->centre();
-    const Eigen::Vector3d origin = c - floor->plane.signed_distance(c) * floor->plane.normal;
-    const Eigen::Vector3d a = first->camera_to_world().linear().col(0);
-    return GroundFrame(origin, floor->plane.normal, a, eye_height_m / floor->camera_height_units);
+    return frame_on_floor(map, *floor, eye_height_m / floor->camera_height_units);
+}
+
+std::optional<GroundFrame> ground_frame_with_scale(const data::Map& map, double metres_per_unit,
+                                                   std::string* reason) {
+    const auto floor = fit_floor(map, reason);
+    if (!floor)
+        return std::nullopt;
+    return frame_on_floor(map, *floor, metres_per_unit);
 }
 
 }  // namespace blindnav::guidance

@@ -56,5 +56,8 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason = nu
 // issue's way 1), origin at the first keyframe's foot point.
 std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,
                                                         std::string* reason = nullptr);
+// The same floor and origin with the scale given (check points or a set value: map_scale.hpp).
+std::optional<GroundFrame> ground_frame_with_scale(const data::Map& map, double metres_per_unit,
+                                                   std::string* reason = nullptr);
 
 }  // namespace blindnav::guidance

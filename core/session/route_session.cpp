@@ -1,6 +1,7 @@
 #include "core/session/route_session.hpp"
 
 #include <chrono>
+#include <sstream>
 #include <vector>
 
 #include "core/common/error.hpp"
@@ -25,26 +26,41 @@ std::unique_ptr<LoadedMap> load_map(const std::string& map_path, const camera::C
         it != loaded->file.extra_sections.end()) {
         loaded->vocabulary = place::Vocabulary::deserialize(it->second, map_path);
     }
+    if (auto it = loaded->file.extra_sections.find(mapfile::tag(guidance::kScaleSection));
+        it != loaded->file.extra_sections.end()) {
+        loaded->scale = guidance::decode_scale(it->second, map_path);
+    }
     loaded->load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return loaded;
 }
 
 RouteGeometry route_geometry(const data::Map& map, double eye_height_m, bool reverse,
-                             const std::string& origin) {
-    if (!(eye_height_m > 0.5 && eye_height_m < 2.5))
-        throw Error("the eye height must be between 0.5 and 2.5 metres (it is " +
-                    std::to_string(eye_height_m) + ")");
-    std::string why;
-    auto frame = guidance::ground_frame_from_eye_height(map, eye_height_m, &why);
+                             const std::string& origin, const std::optional<guidance::StoredScale>& stored) {
+    std::string why, source;
+    std::optional<guidance::GroundFrame> frame;
+    if (stored) {
+        frame = guidance::ground_frame_with_scale(map, stored->metres_per_unit, &why);
+        source = stored->describe();
+    } else {
+        if (!(eye_height_m > 0.5 && eye_height_m < 2.5))
+            throw Error("the eye height must be between 0.5 and 2.5 metres (it is " +
+                        std::to_string(eye_height_m) + ")");
+        frame = guidance::ground_frame_from_eye_height(map, eye_height_m, &why);
+        std::ostringstream s;
+        s.precision(3);
+        s << "eye height " << eye_height_m << " m";
+        source = s.str();
+    }
     if (!frame)
-        throw Error(origin + ": cannot find the floor to scale the map (" + why + ")");
+        throw Error(origin + ": cannot find the floor to " + (stored ? "level" : "scale") + " the map (" +
+                    why + ")");
     std::vector<Eigen::Vector2d> ground;
     for (data::KeyframeId id : map.keyframes_in_order())
         ground.push_back(frame->to_ground(map.keyframe(id)->centre()));
     guidance::Route route(ground);
     if (reverse)
         route = route.reversed();
-    return {*frame, std::move(route)};
+    return {*frame, std::move(route), source};
 }
 
 }  // namespace blindnav::session

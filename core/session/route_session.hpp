@@ -4,10 +4,12 @@
 // the ground plane. One place for what `verify`, `navigate` and the daemon all need first.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/camera/camera_settings.hpp"
 #include "core/guidance/ground_frame.hpp"
+#include "core/guidance/map_scale.hpp"
 #include "core/guidance/route.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "core/place/vocabulary.hpp"
@@ -15,9 +17,10 @@
 namespace blindnav::session {
 
 struct LoadedMap {
-    mapfile::RouteMap file;           // owns the map
-    camera::CameraSettings settings;  // the given camera's calibration with the map's ORB settings
-    place::Vocabulary vocabulary;     // empty when the map has none (the localizer trains one)
+    mapfile::RouteMap file;                      // owns the map
+    camera::CameraSettings settings;             // the given camera's calibration with the map's ORB settings
+    place::Vocabulary vocabulary;                // empty when the map has none (the localizer trains one)
+    std::optional<guidance::StoredScale> scale;  // set with `blindnav scale`; else the eye height's
     double load_seconds = 0;
 };
 
@@ -28,11 +31,14 @@ std::unique_ptr<LoadedMap> load_map(const std::string& map_path, const camera::C
 struct RouteGeometry {
     guidance::GroundFrame frame;  // map -> ground plane, metres
     guidance::Route route;        // in recording order, or reversed
+    std::string scale_source;     // where the metric scale came from, in words
 };
 
-// The floor and the route of a loaded map, scaled from the user's eye height. Throws blindnav::Error
-// when the floor cannot be found or the eye height is implausible.
+// The floor and the route of a loaded map, scaled by `stored` when the map has a scale of its own,
+// else from the user's eye height. Throws blindnav::Error when the floor cannot be found or the eye
+// height is implausible.
 RouteGeometry route_geometry(const data::Map& map, double eye_height_m, bool reverse,
-                             const std::string& origin);
+                             const std::string& origin,
+                             const std::optional<guidance::StoredScale>& stored = std::nullopt);
 
 }  // namespace blindnav::session

@@ -12,8 +12,9 @@ set_tests_properties(fuzz_map_file PROPERTIES LABELS integration SKIP_RETURN_COD
 blindnav_test(test_slam_record integration SOURCES test_slam_record.cpp
               LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile opencv_imgproc)
 blindnav_test(test_localize integration WHOLE SOURCES test_localize.cpp
-              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile blindnav_place blindnav_guidance opencv_imgproc)
-blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_verify.cpp LIBS nlohmann_json::nlohmann_json)
+              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile blindnav_place blindnav_guidance
+                   blindnav_session opencv_imgproc)
+blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_verify.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(test_cli_record_verify PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_record_verify blindnav)
 blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp ../support/guidance_score.cpp

@@ -1,10 +1,14 @@
 // `blindnav record` then `blindnav verify`, as a helper runs them: a short synthetic route is mapped,
 // the map file is written, the navigate walk is verified in it; bad inputs give clear errors and
 // never replace a good map.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.hpp"
@@ -104,6 +108,53 @@ TEST_F(CliRecordVerify, ARecordingThatNeverInitializesKeepsTheOldMap) {
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("never initialized"), std::string::npos) << r.out;
     EXPECT_EQ(test::read_file(dir_->file("route.map")), before);
+}
+
+// `blindnav scale` with check points: the scale is stored in the map, navigate uses it and says so;
+// a wrong value is refused and writes nothing.
+TEST_F(CliRecordVerify, CheckPointsScaleTheMapAndNavigateUsesThem) {
+    ASSERT_EQ(record_->exit_code, 0);
+    // The tape measure: the true distance between the camera positions at 0.5 s and 4.0 s.
+    std::map<long, Eigen::Vector3d> truth;
+    std::istringstream gt(test::read_file(dir_->file("walk/record/groundtruth.txt")));
+    for (std::string line; std::getline(gt, line);) {
+        if (line.empty() || line[0] == '#')
+            continue;
+        std::istringstream l(line);
+        double t, x, y, z;
+        l >> t >> x >> y >> z;
+        truth[std::lround(t * 1000)] = Eigen::Vector3d(x, y, z);
+    }
+    ASSERT_TRUE(truth.count(500) && truth.count(4000));
+    const double measured = (truth[500] - truth[4000]).norm();
+    const auto r = test::run_command(kExe + " scale --map " + dir_->file("route.map") + " --out " +
+                                         dir_->file("scaled.map") + " --check-points 0.5 4.0 " +
+                                         std::to_string(measured),
+                                     true);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(test::last_line(r.out));
+    EXPECT_EQ(j.at("source"), "check_points");
+    // The keyframes nearest those times are up to a few frames off them: within 5 % of the eye height's.
+    EXPECT_LT(std::abs(j.at("differs_percent").get<double>()), 5.0) << r.out;
+    const auto nav =
+        test::run_command(kExe + " navigate --camera " + dir_->file("walk/navigate/camera.yaml") + " --map " +
+                              dir_->file("scaled.map") + " --images " + dir_->file("walk/navigate"),
+                          true);
+    ASSERT_EQ(nav.exit_code, 0) << nav.out;
+    EXPECT_NE(nav.out.find("(check points at 0.5 s and 4 s"), std::string::npos) << nav.out;
+
+    const auto bad = test::run_command(kExe + " scale --map " + dir_->file("route.map") + " --out " +
+                                           dir_->file("bad.map") + " --metres-per-unit 0",
+                                       true);
+    EXPECT_EQ(bad.exit_code, 1) << bad.out;
+    EXPECT_NE(bad.out.find("metres per map unit"), std::string::npos) << bad.out;
+    EXPECT_FALSE(std::filesystem::exists(dir_->file("bad.map")));
+    const auto cleared =
+        test::run_command(kExe + " scale --map " + dir_->file("scaled.map") + " --clear", true);
+    ASSERT_EQ(cleared.exit_code, 0) << cleared.out;
+    EXPECT_TRUE(nlohmann::json::parse(test::last_line(cleared.out)).at("metres_per_unit").is_null());
+    // Without the scale section, the map is byte for byte the recorded one again.
+    EXPECT_EQ(test::read_file(dir_->file("scaled.map")), test::read_file(dir_->file("route.map")));
 }
 
 TEST_F(CliRecordVerify, AMissingCameraFileIsNamed) {

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/common/error.hpp"
 #include "core/eval/trajectory_error.hpp"
 #include "core/guidance/guide.hpp"
+#include "core/guidance/map_scale.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
+#include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
@@ -143,6 +146,72 @@ TEST_F(Localize, TheFloorAndTheEyeHeightGiveTheMetricScale) {
     // "Up" agrees with the world's y axis.
     const Eigen::Vector3d up_world = map_to_world_->rotation * frame->up();
     EXPECT_GT(up_world.y(), std::cos(2.0 * M_PI / 180.0));
+}
+
+// The other two ways to give the map its scale (issue 7): check points, as in the paper (two places of
+// the recording and the tape-measured distance between them), and a value given outright. Both are
+// stored in the map file and used instead of the eye height.
+TEST_F(Localize, CheckPointsGiveTheMetricScaleAndTravelWithTheMap) {
+    Loaded l = load();
+    const data::Map& map = *l.route.map;
+    const auto order = map.keyframes_in_order();
+    const data::Keyframe* a = map.keyframe(order[2]);
+    const data::Keyframe* b = map.keyframe(order[order.size() - 3]);
+    // The tape measure: the true distance between where the camera was at those two times.
+    auto true_position = [&](double t) {
+        for (const sim::WalkSample& s : sim_->samples(sim::Pass::record)) {
+            if (std::abs(Timestamp::from_seconds(s.t).seconds() - t) < 1e-6)
+                return Eigen::Vector3d(s.camera_to_world.translation());
+        }
+        ADD_FAILURE() << "no record frame at " << t;
+        return Eigen::Vector3d(Eigen::Vector3d::Zero());
+    };
+    const double ta = a->stamp().seconds(), tb = b->stamp().seconds();
+    const double measured = (true_position(ta) - true_position(tb)).norm();
+    const guidance::StoredScale scale = guidance::scale_from_check_points(map, ta, tb, measured);
+    std::cerr << "scale: " << scale.metres_per_unit << " m/unit from check points " << measured
+              << " m apart, " << map_to_world_->scale << " from ground truth\n";
+    EXPECT_NEAR(scale.metres_per_unit / map_to_world_->scale, 1.0, 0.01);
+
+    // Through the map file and back: the same scale, and the route geometry uses it.
+    auto sections = l.route.extra_sections;
+    sections[mapfile::tag(guidance::kScaleSection)] = guidance::encode_scale(scale);
+    test::TempDir dir;
+    mapfile::save(dir.file("scaled.map"), *settings_, map, sections);
+    const auto loaded = session::load_map(dir.file("scaled.map"), *settings_);
+    ASSERT_TRUE(loaded->scale.has_value());
+    EXPECT_EQ(loaded->scale->metres_per_unit, scale.metres_per_unit);
+    EXPECT_EQ(loaded->scale->t1, ta);
+    const session::RouteGeometry geometry =
+        session::route_geometry(*loaded->file.map, 1.6, false, "scaled.map", loaded->scale);
+    EXPECT_EQ(geometry.frame.metres_per_unit(), scale.metres_per_unit);
+    EXPECT_NE(geometry.scale_source.find("check points"), std::string::npos) << geometry.scale_source;
+    // Without a stored scale, the eye height's (and it says so).
+    const session::RouteGeometry automatic = session::route_geometry(map, 1.6, false, "map");
+    EXPECT_NE(automatic.scale_source.find("eye height"), std::string::npos) << automatic.scale_source;
+    // A value given outright is used as it is.
+    EXPECT_EQ(guidance::explicit_scale(3.25).metres_per_unit, 3.25);
+
+    // Mistakes are refused with a reason: a time outside the recording, one place twice, a tiny or
+    // absurd distance or value, a damaged section.
+    EXPECT_THROW(guidance::scale_from_check_points(map, ta, 1e4, 5.0), Error);
+    EXPECT_THROW(guidance::scale_from_check_points(map, ta, ta + 0.001, 5.0), Error);
+    EXPECT_THROW(guidance::scale_from_check_points(map, ta, tb, 0.2), Error);
+    EXPECT_THROW(guidance::explicit_scale(-1.0), Error);
+    EXPECT_THROW(guidance::explicit_scale(std::nan("")), Error);
+    for (const std::string bad :
+         {"", "[]", "{\"source\":\"explicit\"}", "{\"source\":\"explicit\",\"metres_per_unit\":-2}",
+          "{\"source\":\"guess\",\"metres_per_unit\":2}",
+          "{\"source\":\"check_points\",\"metres_per_unit\":2}"}) {
+        sections[mapfile::tag(guidance::kScaleSection)] = std::vector<std::uint8_t>(bad.begin(), bad.end());
+        mapfile::save(dir.file("bad.map"), *settings_, map, sections);
+        try {
+            session::load_map(dir.file("bad.map"), *settings_);
+            ADD_FAILURE() << "accepted a scale section of " << bad;
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("bad.map"), std::string::npos) << e.what();
+        }
+    }
 }
 
 // Guidance on the real pipeline (localization in the map, the map's own ground frame and scale),

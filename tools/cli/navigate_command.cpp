@@ -49,8 +49,9 @@ void run(const NavigateArgs& a) {
     }
     const auto loaded = session::load_map(a.map, camera::load_camera_settings(a.camera));
     session::RouteGeometry geometry =
-        session::route_geometry(*loaded->file.map, a.eye_height, a.reverse, a.map);
+        session::route_geometry(*loaded->file.map, a.eye_height, a.reverse, a.map, loaded->scale);
     const double metres_per_unit = geometry.frame.metres_per_unit();
+    const std::string scale_source = geometry.scale_source;
     session::NavigationOptions options;
     options.guide.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
     options.warn_distance_m = a.warn_m;
@@ -58,8 +59,7 @@ void run(const NavigateArgs& a) {
     session::NavigationSession navigation(*loaded, std::move(geometry), options);
     const guidance::Route& route = navigation.guide().route();
     std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2
-              << " turn points, scale " << metres_per_unit << " m per map unit (eye height " << a.eye_height
-              << " m)\n";
+              << " turn points, scale " << metres_per_unit << " m per map unit (" << scale_source << ")\n";
 
     std::ofstream events;
     if (!a.events_out.empty()) {
