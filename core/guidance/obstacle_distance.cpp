@@ -19,10 +19,16 @@ std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame,
     const double drop = frame.height(c + ray) - h;  // height change per unit of ray
     if (!(h > 0) || !(drop < -1e-9))
         return std::nullopt;
-    const Eigen::Vector3d foot = c + (-h / drop) * ray;
+    return estimate_obstacle_at(frame, camera_to_world, c + (-h / drop) * ray, route, user_route_s, options);
+}
+
+std::optional<ObstacleEstimate> estimate_obstacle_at(const GroundFrame& frame,
+                                                     const Eigen::Isometry3d& camera_to_world,
+                                                     const Eigen::Vector3d& where, const Route& route,
+                                                     double user_route_s, const ObstacleOptions& options) {
     ObstacleEstimate e;
-    e.ground = frame.to_ground(foot);
-    e.distance_m = (e.ground - frame.to_ground(c)).norm();
+    e.ground = frame.to_ground(where);
+    e.distance_m = (e.ground - frame.to_ground(camera_to_world.translation())).norm();
     if (!(e.distance_m <= options.max_distance_m))
         return std::nullopt;
     const geometry::PolylineProjection p =

@@ -2,8 +2,9 @@
 // How far away a detected obstacle stands, and whether it is on the path ahead. The distance comes
 // from where the box meets the floor: the ray through the middle of the box's bottom edge, cut with
 // the map's floor plane (people, chairs, bicycles, dogs stand on it). It needs the floor and scale
-// of the ground frame, nothing the detector does not give. (Map points inside the box are the
-// fallback the issue names; obstacles are usually not in the map, which was recorded without them.)
+// of the ground frame, nothing the detector does not give. When the foot is not on the floor or not
+// in view, obstacle_depth.hpp triangulates the features inside the box instead (obstacles are
+// usually not in the map, which was recorded without them, so its points do not help).
 
 #include <optional>
 
@@ -37,5 +38,12 @@ std::optional<ObstacleEstimate> estimate_obstacle(const GroundFrame& frame,
                                                   const Eigen::Isometry3d& camera_to_world,
                                                   const ImageBox& box, const Route& route,
                                                   double user_route_s, const ObstacleOptions& options = {});
+
+// The same for an obstacle whose place is known in the map frame (obstacle_depth.hpp).
+std::optional<ObstacleEstimate> estimate_obstacle_at(const GroundFrame& frame,
+                                                     const Eigen::Isometry3d& camera_to_world,
+                                                     const Eigen::Vector3d& where, const Route& route,
+                                                     double user_route_s,
+                                                     const ObstacleOptions& options = {});
 
 }  // namespace blindnav::guidance

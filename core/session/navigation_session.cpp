@@ -19,21 +19,59 @@ guidance::PoseQuality quality_of(slam::LocalizationState state) {
 NavigationSession::NavigationSession(const LoadedMap& map, RouteGeometry geometry, NavigationOptions options)
     : map_(map),
       options_(options),
+      ideal_camera_(map.settings.camera.fx(), map.settings.camera.fy(), map.settings.camera.cx(),
+                    map.settings.camera.cy(), map.settings.camera.width(), map.settings.camera.height()),
       localizer_(map.settings, *map.file.map, map.vocabulary),
       guide_(std::move(geometry.route), geometry.frame, options.guide),
       cues_(options.cues) {}
 
-std::optional<Eigen::Isometry3d> NavigationSession::pose_at(double t) const {
-    // The trusted pose nearest in time, if one is within a tenth of a second.
-    std::optional<Eigen::Isometry3d> best;
+const NavigationSession::PastView* NavigationSession::view_at(double t) const {
+    // The trusted frame nearest in time, if one is within a tenth of a second.
+    const PastView* best = nullptr;
     double best_dt = 0.1;
-    for (const auto& [pt, pose] : recent_poses_) {
-        if (std::abs(pt - t) <= best_dt) {
-            best_dt = std::abs(pt - t);
-            best = pose;
+    for (const PastView& v : recent_) {
+        if (std::abs(v.t - t) <= best_dt) {
+            best_dt = std::abs(v.t - t);
+            best = &v;
         }
     }
     return best;
+}
+
+const NavigationSession::PastView* NavigationSession::view_before(const PastView& now) const {
+    // The newest earlier frame far enough back for a stereo baseline (the user stands still: none).
+    const PastView* best = nullptr;
+    for (const PastView& v : recent_) {
+        if (v.t >= now.t)
+            break;
+        const double baseline = (v.camera_to_world.translation() - now.camera_to_world.translation()).norm() *
+                                guide_.frame().metres_per_unit();
+        if (baseline >= options_.min_baseline_m)
+            best = &v;
+    }
+    return best;
+}
+
+std::optional<std::pair<guidance::ObstacleEstimate, const char*>> NavigationSession::place(
+    const DetectedObject& d, double t, double user_route_s) const {
+    const PastView* now = view_at(t);
+    if (now == nullptr)
+        return std::nullopt;
+    // Triangulated features inside the box first: they need no floor contact; the box foot next.
+    if (const PastView* before = view_before(*now)) {
+        const auto depth =
+            guidance::obstacle_from_features(ideal_camera_, {now->camera_to_world, &now->features},
+                                             {before->camera_to_world, &before->features}, d.box);
+        if (depth) {
+            if (auto e = guidance::estimate_obstacle_at(guide_.frame(), now->camera_to_world, depth->point,
+                                                        guide_.route(), user_route_s))
+                return std::make_pair(*e, "features");
+        }
+    }
+    if (auto e = guidance::estimate_obstacle(guide_.frame(), map_.settings.camera, now->camera_to_world,
+                                             d.box, guide_.route(), user_route_s))
+        return std::make_pair(*e, "foot");
+    return std::nullopt;
 }
 
 NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
@@ -45,25 +83,22 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
     s.camera_to_world = s.localization.world_to_camera.inverse();
     s.guidance = guide_.update(s.camera_to_world, s.quality);
     if (s.quality == guidance::PoseQuality::trusted) {
-        recent_poses_.emplace_back(t, s.camera_to_world);
-        while (!recent_poses_.empty() && recent_poses_.front().first < t - 1.0)
-            recent_poses_.pop_front();
+        recent_.push_back({t, s.camera_to_world, localizer_.last_features()});
+        while (!recent_.empty() && recent_.front().t < t - 1.5)
+            recent_.pop_front();
     } else {
-        recent_poses_.clear();  // a pose from before a loss says nothing about now
+        recent_.clear();  // a pose from before a loss says nothing about now
     }
 
     std::optional<guidance::ObstacleWarning> warning;
     if (detections && s.guidance.valid) {
-        const auto then = pose_at(detections_t);
         for (const DetectedObject& d : *detections) {
             ObstacleReport report{d, std::nullopt};
-            if (then) {
-                report.estimate = guidance::estimate_obstacle(guide_.frame(), map_.settings.camera, *then,
-                                                              d.box, guide_.route(), s.guidance.route_s);
-                if (report.estimate) {
-                    // Distance from where the user is now, not where the detector saw it from.
-                    report.estimate->distance_m = (report.estimate->ground - s.guidance.position).norm();
-                }
+            if (auto placed = place(d, detections_t, s.guidance.route_s)) {
+                report.estimate = placed->first;
+                report.method = placed->second;
+                // Distance from where the user is now, not where the detector saw it from.
+                report.estimate->distance_m = (report.estimate->ground - s.guidance.position).norm();
             }
             if (report.estimate && report.estimate->on_path &&
                 report.estimate->distance_m < options_.warn_distance_m &&

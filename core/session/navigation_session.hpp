@@ -13,6 +13,7 @@
 
 #include "core/guidance/cue_policy.hpp"
 #include "core/guidance/guide.hpp"
+#include "core/guidance/obstacle_depth.hpp"
 #include "core/guidance/obstacle_distance.hpp"
 #include "core/session/route_session.hpp"
 #include "core/slam/localizer.hpp"
@@ -28,13 +29,17 @@ struct DetectedObject {
 
 struct ObstacleReport {
     DetectedObject object;
-    std::optional<guidance::ObstacleEstimate> estimate;  // nothing: its foot is not on the floor in view
+    // Nothing: neither triangulated features nor a foot on the floor in view placed it.
+    std::optional<guidance::ObstacleEstimate> estimate;
+    const char* method = "none";  // "features" (triangulated, obstacle_depth.hpp) or "foot" (box foot)
 };
 
 struct NavigationOptions {
     guidance::GuideOptions guide;
     guidance::CuePolicyOptions cues;
     double warn_distance_m = 2.5;  // obstacles on the path nearer than this are announced
+    // Obstacle depth by triangulation needs a view from this far back along the walk.
+    double min_baseline_m = 0.25;
 };
 
 struct NavigationStep {
@@ -65,14 +70,23 @@ class NavigationSession {
     const guidance::GroundFrame& ground() const { return guide_.frame(); }
 
   private:
-    std::optional<Eigen::Isometry3d> pose_at(double t) const;
+    struct PastView {
+        double t = 0;
+        Eigen::Isometry3d camera_to_world;
+        feature::Features features;
+    };
+    const PastView* view_at(double t) const;
+    const PastView* view_before(const PastView& now) const;
+    std::optional<std::pair<guidance::ObstacleEstimate, const char*>> place(const DetectedObject& d, double t,
+                                                                            double user_route_s) const;
 
     const LoadedMap& map_;
     NavigationOptions options_;
+    camera::PinholeCamera ideal_camera_;  // of the undistorted feature coordinates
     slam::Localizer localizer_;
     guidance::Guide guide_;
     guidance::CuePolicy cues_;
-    std::deque<std::pair<double, Eigen::Isometry3d>> recent_poses_;  // trusted poses of the last second
+    std::deque<PastView> recent_;  // trusted frames of the last 1.5 s: poses and features
 };
 
 }  // namespace blindnav::session

@@ -59,6 +59,8 @@ class Localizer {
 
     LocalizationResult process(const cv::Mat& grey, Timestamp stamp);
     const place::Vocabulary& vocabulary() const { return vocabulary_; }
+    // The features of the frame last given to process() (for obstacle depth), valid until the next.
+    const feature::Features& last_features() const { return latest_features_; }
 
   private:
     bool track(Frame& frame, LocalizationResult& r);
@@ -72,6 +74,7 @@ class Localizer {
     place::Vocabulary vocabulary_;
     place::KeyframeDatabase database_;
 
+    feature::Features latest_features_;
     std::optional<Frame> last_;  // the last frame with a pose
     std::optional<Eigen::Isometry3d> velocity_;
     data::KeyframeId reference_ = data::kNone;

@@ -24,6 +24,10 @@ blindnav_test(test_localize_routes integration SOURCES test_localize_routes.cpp 
                    opencv_imgproc)
 blindnav_test(test_detector_models integration SOURCES test_detector_models.cpp LIBS blindnav_detect opencv_imgcodecs)
 target_compile_definitions(test_detector_models PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
+blindnav_test(test_obstacles integration SOURCES test_obstacles.cpp
+              LIBS blindnav_session blindnav_slam blindnav_sim blindnav_detect blindnav_place blindnav_mapfile
+                   blindnav_guidance opencv_imgproc)
+target_compile_definitions(test_obstacles PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
 blindnav_test(test_cli_detect integration SOURCES test_cli_detect.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_detect PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_detect blindnav)

@@ -3,6 +3,7 @@
 // simulator's labels (computed from its own geometry) and against the bars.
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "core/geometry/ground_plane.hpp"
 #include "core/guidance/cue_policy.hpp"
 #include "core/guidance/guide.hpp"
+#include "core/guidance/obstacle_depth.hpp"
 #include "core/guidance/obstacle_distance.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
@@ -316,6 +318,53 @@ TEST(ObstacleDistance, FromTheBoxFootOnTheFloor) {
         EXPECT_EQ(within, checked) << route;
         EXPECT_EQ(said_on_path, on_route_ahead) << route;
     }
+}
+
+// Obstacle depth from two views of the features in its box: a board 3 m ahead with a wall 8 m behind
+// it, seen from where the user is and from 0.4 m back. The near quantile finds the board, not the
+// wall, even with half the box's features on the wall.
+TEST(ObstacleDepth, TriangulatesTheBoardNotTheWallBehindIt) {
+    const camera::PinholeCamera cam(500, 500, 320, 240, 640, 480);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 60; ++i)
+        points.emplace_back(0.3 * u(rng), 1.2 + 0.5 * u(rng), 3.0);  // the board, 3 m ahead
+    for (int i = 0; i < 60; ++i)
+        points.emplace_back(0.8 * u(rng), 1.2 + 1.0 * u(rng), 8.0);  // the wall
+    auto pose_at = [](double z) {
+        Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+        p.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+        p.translation() = Eigen::Vector3d(0, 1.2, z);
+        return p;
+    };
+    auto view = [&](const Eigen::Isometry3d& camera_to_world) {
+        feature::Features f;
+        std::mt19937 d(11);  // the same descriptor for the same point in both views
+        for (const Eigen::Vector3d& p : points) {
+            feature::Descriptor desc;
+            for (auto& w : desc)
+                w = (static_cast<std::uint64_t>(d()) << 32) | d();
+            const Eigen::Vector2d px = cam.project(camera_to_world.inverse() * p);
+            f.keypoints.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()), 31.f);
+            f.descriptors.push_back(desc);
+            f.undistorted.push_back(px);
+        }
+        return f;
+    };
+    const Eigen::Isometry3d now = pose_at(0.0), before = pose_at(-0.4);
+    const feature::Features fn = view(now), fb = view(before);
+    // The box of the board in the current view (the wall shows through its margins and beyond).
+    const Eigen::Vector2d tl = cam.project(now.inverse() * Eigen::Vector3d(0.45, 1.9, 3.0));
+    const Eigen::Vector2d br = cam.project(now.inverse() * Eigen::Vector3d(-0.45, 0.5, 3.0));
+    const guidance::ImageBox box{std::min(tl.x(), br.x()), std::min(tl.y(), br.y()),
+                                 std::abs(br.x() - tl.x()), std::abs(br.y() - tl.y())};
+    const auto depth = guidance::obstacle_from_features(cam, {now, &fn}, {before, &fb}, box);
+    ASSERT_TRUE(depth.has_value());
+    EXPECT_GE(depth->points, 40);
+    EXPECT_NEAR(depth->point.z(), 3.0, 0.05);
+    // Standing still there is no baseline: nothing rather than a guess.
+    EXPECT_FALSE(guidance::obstacle_from_features(cam, {now, &fn}, {now, &fn}, box).has_value());
 }
 
 }  // namespace
