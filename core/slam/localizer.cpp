@@ -74,6 +74,9 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     LocalizationResult r;
     const bool had_pose = last_.has_value();
     bool tracked = had_pose && track(frame, r);
+    if (tracked && r.inliers < options_.sudden_drop_below &&
+        r.inliers < options_.sudden_drop_share * last_inliers_)
+        tracked = false;  // not this pose; place recognition below may find the right one
     const bool slowed = !had_pose && failed_searches_ >= options_.failures_before_slowing &&
                         (failed_searches_ - options_.failures_before_slowing) % options_.search_stride != 0;
     if (slowed) {
@@ -115,6 +118,7 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     }
     dead_reckoning_ = 0;
     failed_searches_ = 0;
+    last_inliers_ = r.inliers;
     if (had_pose && !r.relocalized)
         velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
     if (r.relocalized)

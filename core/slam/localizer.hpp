@@ -48,6 +48,11 @@ struct LocalizerOptions {
     // (a place query costs several tracking frames; a walker who is lost is told so meanwhile).
     int failures_before_slowing = 15;
     int search_stride = 3;
+    // A frame keeping less than this share of the last frame's map matches (and fewer than
+    // sudden_drop_below) is not trusted: after a fast head turn, chance matches near the old pose
+    // can number dozens (see TrackerOptions); place recognition is asked instead.
+    double sudden_drop_share = 0.25;
+    int sudden_drop_below = 150;
 };
 
 class Localizer {
@@ -81,6 +86,7 @@ class Localizer {
     bool unconfirmed_ = false;  // relocalized on the previous frame
     int dead_reckoning_ = 0;
     int failed_searches_ = 0;
+    int last_inliers_ = 0;  // of the last frame with a pose from tracking or recognition
     std::uint64_t index_ = 0;
 };
 

@@ -48,10 +48,11 @@ TrackResult Tracker::track(Frame frame) {
         return initialize(frame);
     }
     TrackResult r;
-    bool ok = false;
+    bool ok = false, sudden_drop = false;
     {
         auto lock = map_.lock();
-        if (state_ == TrackingState::ok) {
+        const bool was_tracking = state_ == TrackingState::ok;
+        if (was_tracking) {
             ok = (velocity_ && track_with_motion_model(frame)) || track_reference_keyframe(frame);
         } else {
             ok = relocalize(frame);
@@ -59,6 +60,9 @@ TrackResult Tracker::track(Frame frame) {
         if (ok) {
             r.inliers = track_local_map(frame);
             ok = r.inliers >= options_.min_inliers;
+            sudden_drop = ok && was_tracking && r.inliers < options_.sudden_drop_below &&
+                          r.inliers < options_.sudden_drop_share * last_inliers_;
+            ok = ok && !sudden_drop;
         }
     }
     if (!ok) {
@@ -66,9 +70,13 @@ TrackResult Tracker::track(Frame frame) {
         state_ = TrackingState::lost;
         velocity_.reset();
         r.state = TrackingState::lost;
-        r.note = "too few map points matched";
+        r.note = sudden_drop ? "map matches dropped suddenly (" + std::to_string(r.inliers) + " of " +
+                                   std::to_string(last_inliers_) + "): turning too fast?"
+                             : "too few map points matched";
+        last_inliers_ = 0;
         return r;
     }
+    last_inliers_ = r.inliers;
     frames_lost_ = 0;
     state_ = TrackingState::ok;
     velocity_ = frame.world_to_camera * last_.world_to_camera.inverse();

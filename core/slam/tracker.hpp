@@ -37,6 +37,11 @@ struct TrackerOptions {
     int max_frames_between_keyframes = 30;  // one per second at 30 fps at least
     int min_frames_between_keyframes = 3;   // unless tracking is about to fail
     int min_inliers = 30;
+    // A frame keeping less than this share of the last frame's map matches (and fewer than
+    // sudden_drop_below) is lost, not tracked: a fast head turn leaves the motion model a few
+    // dozen chance matches that agree with the old pose (measured: 59 against 600, 25 deg off).
+    double sudden_drop_share = 0.25;
+    int sudden_drop_below = 150;
 };
 
 class Tracker {
@@ -80,6 +85,7 @@ class Tracker {
     std::optional<Eigen::Isometry3d> velocity_;  // last-to-current motion (world-to-camera)
     data::KeyframeId reference_kf_ = data::kNone;
     std::uint64_t last_keyframe_frame_ = 0;
+    int last_inliers_ = 0;  // of the last tracked frame
     int frames_lost_ = 0;
 };
 

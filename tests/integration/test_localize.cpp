@@ -259,6 +259,57 @@ TEST_F(Localize, GuidanceOnThePipelineMatchesTheLabels) {
     EXPECT_GE(static_cast<double>(off_agree) / guided, 0.95);
 }
 
+// A fast head turn while navigating (25 degrees a frame for half a second): a frame is never called
+// localized with a wrong pose (the guidance would then point the wrong way); once the walk goes on,
+// localized again within half a second.
+TEST_F(Localize, AFastHeadTurnIsNeverLocalizedWrongly) {
+    Loaded l = load();
+    const auto& walk = sim_->samples(sim::Pass::navigate);
+    const std::size_t spin_from = 90, spin_frames = 15;
+    const Eigen::Isometry3d start = walk[spin_from].camera_to_world;
+    int wrong = 0, right = 0, untrusted = 0;
+    double back_after_s = -1;
+    for (std::size_t k = 0; k < 200; ++k) {
+        const bool spinning = k > spin_from && k <= spin_from + spin_frames;
+        const std::size_t w = k <= spin_from ? k : std::max(spin_from, k - spin_frames);
+        Eigen::Isometry3d truth = walk[w].camera_to_world;
+        cv::Mat bgr;
+        if (spinning) {
+            truth = start;
+            truth.linear() = Eigen::AngleAxisd(25.0 * M_PI / 180.0 * static_cast<double>(k - spin_from),
+                                               Eigen::Vector3d::UnitY()) *
+                             start.linear();
+            bgr = sim_->render(sim::Pass::navigate, truth);
+        } else {
+            bgr = sim_->frame(sim::Pass::navigate, w).bgr;
+        }
+        const double t = static_cast<double>(k) / 30.0;
+        const slam::LocalizationResult r = l.localizer->process(grey_of(bgr), Timestamp::from_seconds(t));
+        if (r.state != slam::LocalizationState::localized) {
+            untrusted += spinning;
+            continue;
+        }
+        const Eigen::Isometry3d est = r.world_to_camera.inverse();
+        const double angle =
+            Eigen::AngleAxisd(map_to_world_->rotation * est.linear() * truth.linear().transpose()).angle() *
+            180 / M_PI;
+        const double metres =
+            (map_to_world_->apply(Eigen::Vector3d(est.translation())) - truth.translation()).norm();
+        const bool ok = angle < 5.0 && metres < 0.3;
+        if (spinning)
+            (ok ? right : wrong) += 1;
+        else
+            wrong += !ok;
+        if (k > spin_from + spin_frames && back_after_s < 0)
+            back_after_s = t - static_cast<double>(spin_from + spin_frames) / 30.0;
+    }
+    std::cerr << "fast head turn while navigating: " << right << " frames localized right, " << untrusted
+              << " not trusted, " << wrong << " wrong; localized again " << back_after_s << " s after\n";
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GE(back_after_s, 0);
+    EXPECT_LE(back_after_s, 0.5);
+}
+
 TEST_F(Localize, ABlackoutIsReportedAtOnceAndRecoveredFrom) {
     Loaded l = load();
     const cv::Mat black(480, 640, CV_8U, cv::Scalar(0));
