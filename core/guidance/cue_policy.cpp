@@ -162,7 +162,10 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
         if (!pick && c)
             pick = std::move(c);
     };
-    if (obstacle && due(CueKind::obstacle, t)) {
+    const bool new_obstacle =
+        obstacle && (!warned_ || (obstacle->where - warned_->where).norm() > options_.other_obstacle_m ||
+                     obstacle->distance_m < 0.5 * warned_->distance_m);
+    if (obstacle && (due(CueKind::obstacle, t) || new_obstacle)) {
         offer(make(CueKind::obstacle, t, obstacle->what + " ahead, " + metres(obstacle->distance_m),
                    "obstacle", "both_fast"));
     }
@@ -231,6 +234,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     std::optional<Cue> played = choose(t, pick);
     if (played) {
         // What was said is now known to the user.
+        if (played->kind == CueKind::obstacle)
+            warned_ = obstacle;
         if (played->kind == CueKind::lost)
             announced_lost_ = true;
         if (played->kind == CueKind::relocalized)

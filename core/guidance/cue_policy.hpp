@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "core/guidance/guide.hpp"
 
 namespace blindnav::guidance {
@@ -27,6 +29,7 @@ struct Cue {
 struct ObstacleWarning {
     std::string what;  // "person", "bicycle", ...
     double distance_m = 0;
+    Eigen::Vector2d where = Eigen::Vector2d::Zero();  // ground metres: tells one obstacle from another
 };
 
 // How a direction is said: "turn left", "turn to 9 o'clock" or "turn left 90 degrees" (route
@@ -49,6 +52,9 @@ struct CuePolicyOptions {
     // unless it is already nearer than turn_ahead_min_m (the turn itself is then said).
     double turn_ahead_m = 4.0;
     double turn_ahead_min_m = 2.0;
+    // Another obstacle (this far from the last one warned of) is said at once, not after the
+    // repeat interval; so is the same one when it has come to half the distance it was said at.
+    double other_obstacle_m = 1.0;
 };
 
 class CuePolicy {
@@ -74,7 +80,8 @@ class CuePolicy {
     NextStep pending_step_ = NextStep::unknown, said_step_ = NextStep::straight;
     int pending_frames_ = 0;
     double next_progress_s_ = -1;
-    double announced_turn_s_ = -1;  // the turn announced ahead (its place along the route)
+    double announced_turn_s_ = -1;           // the turn announced ahead (its place along the route)
+    std::optional<ObstacleWarning> warned_;  // the obstacle last warned of
 };
 
 }  // namespace blindnav::guidance

@@ -103,7 +103,8 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
             if (report.estimate && report.estimate->on_path &&
                 report.estimate->distance_m < options_.warn_distance_m &&
                 (!warning || report.estimate->distance_m < warning->distance_m)) {
-                warning = guidance::ObstacleWarning{d.label, report.estimate->distance_m};
+                warning =
+                    guidance::ObstacleWarning{d.label, report.estimate->distance_m, report.estimate->ground};
             }
             s.obstacles.push_back(std::move(report));
         }

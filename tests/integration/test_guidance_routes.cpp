@@ -181,6 +181,31 @@ TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
     EXPECT_EQ(found->kind, guidance::CueKind::relocalized);
 }
 
+// Obstacles: the repeat interval keeps one obstacle from being said over and over, but another one
+// is said at once, and so is the same one when it has come to half the distance it was said at.
+TEST(CuePolicy, ANewObstacleIsSaidAtOnceTheSameOneNotRepeated) {
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}, {.smoothing_half_window = 0}),
+                          guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+    pose.translation() = Eigen::Vector3d(0, 1.6, 1.0);
+    const auto g = guide.update(pose, guidance::PoseQuality::trusted);
+    guidance::CuePolicy cues;
+    const guidance::ObstacleWarning dog{"dog", 2.4, {0, 3.4}}, dog_nearer{"dog", 2.0, {0.1, 3.4}},
+        dog_close{"dog", 1.1, {0.1, 3.4}}, person{"person", 2.2, {0, 6.0}};
+    auto said = [&](double t, const guidance::ObstacleWarning& w) {
+        const auto c = cues.update(t, guidance::PoseQuality::trusted, g, w);
+        return c && c->kind == guidance::CueKind::obstacle ? c->text : std::string();
+    };
+    EXPECT_EQ(said(0.0, dog), "dog ahead, 2 metres");
+    EXPECT_EQ(said(1.5, dog_nearer), "");                   // the same dog, a little nearer
+    EXPECT_EQ(said(2.0, dog_close), "dog ahead, 1 metre");  // half the distance it was said at
+    EXPECT_EQ(said(2.5, dog_close), "");
+    EXPECT_EQ(said(3.0, person), "person ahead, 2 metres");  // another obstacle: at once
+    EXPECT_EQ(said(3.5, person), "");
+    EXPECT_EQ(said(7.5, person), "person ahead, 2 metres");  // the interval has passed
+}
+
 // Turns said three ways. Clock face: ahead is 12, right 3, behind 6, left 9, rounded to the hour;
 // degrees rounded to 10; plain words say only the side.
 TEST(CuePolicy, DirectionsInWordsClockFaceOrDegrees) {

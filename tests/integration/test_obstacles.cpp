@@ -212,10 +212,11 @@ TEST_P(ObstaclesWithTheDetector, DetectedBoardsArePlacedWithin15PercentAndWarnin
               << truth.by_features << " by features), " << 100 * truth.share_within(0.15)
               << " % within 15 %, median error " << 100 * truth.median() << " %\n";
     // Warnings of the boards on the route: reported, not yet held to the bar (warned before
-    // 1.5 m). Measured: the straight route's dog board at 2.0 m, L's horse board at 1.4 m, zigzag's
-    // never: Yolo-Fastest finds the 0.4 m photos of horses only from 1.4 m (as "dog" or "cat"),
-    // where they are placed within 3 % (the detector's recall, not the placement). A photo moved to
-    // the board's foot was found even less (0-2 detections per walk).
+    // 1.5 m). Measured: the straight route's dog board at 2.0 m, L's and zigzag's horse boards at
+    // 1.4 m: Yolo-Fastest finds the 0.4 m photos of horses only from there (as "dog" or "cat"), where
+    // they are placed within 3 % (the detector's recall, not the placement; a score threshold of 0.2
+    // instead of 0.35 doubles the detections but finds the horses no earlier). A photo moved to the
+    // board's foot was found even less (0-2 detections per walk).
     int on_route = 0;
     for (std::size_t k = 0; k < sim.obstacles().size(); ++k) {
         if (!sim.obstacles()[k].on_route)
