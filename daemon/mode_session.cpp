@@ -200,7 +200,7 @@ class NavigateSession final : public ModeSession {
           navigation_(
               *map_,
               session::route_geometry(*map_->file.map, guidance.eye_height_m, reverse, name_, map_->scale),
-              options(guidance)),
+              options(guidance, with_detector)),
           metres_per_unit_(navigation_.ground().metres_per_unit()) {}
 
     const char* mode() const override { return "navigate"; }
@@ -245,8 +245,9 @@ class NavigateSession final : public ModeSession {
     }
 
   private:
-    static session::NavigationOptions options(const GuidanceConfig& g) {
+    static session::NavigationOptions options(const GuidanceConfig& g, bool with_detector) {
         session::NavigationOptions o;
+        o.with_detections = with_detector;
         o.guide.off_route_m = g.off_route_m;
         o.guide.back_on_route_m = g.back_on_route_m;
         o.guide.method = g.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;

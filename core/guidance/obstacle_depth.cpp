@@ -3,19 +3,10 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/solve/epipolar.hpp"
 #include "core/solve/triangulation.hpp"
 
 namespace blindnav::guidance {
-namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-    Eigen::Matrix3d m;
-    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-    return m;
-}
-
-}  // namespace
-
 std::optional<FeatureDepth> obstacle_from_features(const camera::PinholeCamera& camera,
                                                    const PosedFeatures& now, const PosedFeatures& before,
                                                    const ImageBox& box, const FeatureDepthOptions& o) {
@@ -25,10 +16,8 @@ std::optional<FeatureDepth> obstacle_from_features(const camera::PinholeCamera& 
     const feature::Features& b = *before.features;
     const Eigen::Isometry3d t_now = now.camera_to_world.inverse(),
                             t_before = before.camera_to_world.inverse();
-    // Fundamental matrix taking `now` pixels to epipolar lines in `before`.
-    const Eigen::Isometry3d rel = t_before * now.camera_to_world;  // now camera -> before camera
-    const Eigen::Matrix3d kinv = camera.K().inverse();
-    const Eigen::Matrix3d f = kinv.transpose() * skew(rel.translation()) * rel.linear() * kinv;
+    const Eigen::Matrix3d f =
+        solve::fundamental_matrix(t_now, t_before, camera.K());  // now -> lines in before
 
     const double x0 = box.x + o.box_margin * box.width, x1 = box.x + (1 - o.box_margin) * box.width;
     const double y0 = box.y + o.box_margin * box.height, y1 = box.y + (1 - o.box_margin) * box.height;

@@ -82,8 +82,8 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
     s.quality = quality_of(s.localization.state);
     s.camera_to_world = s.localization.world_to_camera.inverse();
     s.guidance = guide_.update(s.camera_to_world, s.quality);
-    if (s.quality == guidance::PoseQuality::trusted) {
-        recent_.push_back({t, s.camera_to_world, localizer_.last_features()});
+    if (s.quality == guidance::PoseQuality::trusted && options_.with_detections) {
+        recent_.push_back({t, s.camera_to_world, localizer_.localized_features()});
         while (!recent_.empty() && recent_.front().t < t - 1.5)
             recent_.pop_front();
     } else {

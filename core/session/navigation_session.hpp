@@ -38,8 +38,10 @@ struct NavigationOptions {
     guidance::GuideOptions guide;
     guidance::CuePolicyOptions cues;
     double warn_distance_m = 2.5;  // obstacles on the path nearer than this are announced
-    // Obstacle depth by triangulation needs a view from this far back along the walk.
+    // Obstacle depth by triangulation needs a view from this far back along the walk; the session
+    // keeps the last 1.5 s of frames for it only when detections will come.
     double min_baseline_m = 0.25;
+    bool with_detections = true;
 };
 
 struct NavigationStep {

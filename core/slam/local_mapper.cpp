@@ -7,24 +7,11 @@
 
 #include "core/match/matcher.hpp"
 #include "core/slam/map_maintenance.hpp"
+#include "core/solve/epipolar.hpp"
 #include "core/solve/triangulation.hpp"
 
 namespace blindnav::slam {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-    Eigen::Matrix3d m;
-    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-    return m;
-}
-
-// Fundamental matrix from k1's undistorted pixels to lines in k2's.
-Eigen::Matrix3d fundamental(const data::Keyframe& k1, const data::Keyframe& k2, const Eigen::Matrix3d& k) {
-    const Eigen::Isometry3d t21 = k2.world_to_camera() * k1.world_to_camera().inverse();
-    const Eigen::Matrix3d e = skew(t21.translation()) * t21.linear();
-    const Eigen::Matrix3d kinv = k.inverse();
-    return kinv.transpose() * e * kinv;
-}
 
 double median_depth(const data::Map& map, const data::Keyframe& kf) {
     std::vector<double> d;
@@ -121,8 +108,9 @@ void LocalMapper::triangulate(data::KeyframeId current) {
         const double baseline = (kf->centre() - nb->centre()).norm();
         if (baseline / median_depth(map_, *nb) < 0.01)
             continue;  // too close to triangulate
-        const auto pairs =
-            match::match_for_triangulation(*kf, *nb, fundamental(*kf, *nb, k), ctx_.level_sigma2);
+        const auto pairs = match::match_for_triangulation(
+            *kf, *nb, solve::fundamental_matrix(kf->world_to_camera(), nb->world_to_camera(), k),
+            ctx_.level_sigma2);
         for (const auto& [i, j] : pairs) {
             const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
             if (kf->point(ui) != data::kNone || nb->point(uj) != data::kNone)

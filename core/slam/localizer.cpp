@@ -58,7 +58,6 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     frame.index = index_++;
     frame.stamp = stamp;
     extractor_.extract(grey, frame.features);
-    latest_features_ = frame.features;
     index_features(frame, ctx_.width, ctx_.height);
     frame.reset_matches();
     extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -64,8 +64,9 @@ class Localizer {
 
     LocalizationResult process(const cv::Mat& grey, Timestamp stamp);
     const place::Vocabulary& vocabulary() const { return vocabulary_; }
-    // The features of the frame last given to process() (for obstacle depth), valid until the next.
-    const feature::Features& last_features() const { return latest_features_; }
+    // The features of the frame last given to process(), when it was localized (then it is the frame
+    // the localizer keeps to track the next one from): for obstacle depth. Valid until the next call.
+    const feature::Features& localized_features() const { return last_->features; }
 
   private:
     bool track(Frame& frame, LocalizationResult& r);
@@ -79,7 +80,6 @@ class Localizer {
     place::Vocabulary vocabulary_;
     place::KeyframeDatabase database_;
 
-    feature::Features latest_features_;
     std::optional<Frame> last_;  // the last frame with a pose
     std::optional<Eigen::Isometry3d> velocity_;
     data::KeyframeId reference_ = data::kNone;

@@ -39,7 +39,7 @@ struct TrackerOptions {
     int min_inliers = 30;
     // A frame keeping less than this share of the last frame's map matches (and fewer than
     // sudden_drop_below) is lost, not tracked: a fast head turn leaves the motion model a few
-    // dozen chance matches that agree with the old pose (measured: 59 against 600, 25 deg off).
+    // dozen chance matches that agree with the old pose (measured: 59 against several hundred, 25 deg off).
     double sudden_drop_share = 0.25;
     int sudden_drop_below = 150;
 };

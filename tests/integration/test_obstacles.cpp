@@ -155,8 +155,8 @@ TEST_P(ObstaclesWithTheDetector, DetectedBoardsArePlacedWithin15PercentAndWarnin
             if (!o.on_route || to.dot(facing) <= 0)
                 continue;
             const double d = to.norm();
-            closest_m[static_cast<int>(k)] =
-                std::min(closest_m.count(static_cast<int>(k)) ? closest_m[static_cast<int>(k)] : 1e9, d);
+            const auto [closest, added] = closest_m.try_emplace(static_cast<int>(k), d);
+            closest->second = std::min(closest->second, d);
             if (s.cue && s.cue->kind == guidance::CueKind::obstacle &&
                 !first_warning_m.count(static_cast<int>(k)) && d < 4.0)
                 first_warning_m[static_cast<int>(k)] = d;

@@ -258,6 +258,14 @@ camera::CameraSettings plain_settings() {
     return cs;
 }
 
+// The straight route's walk, interrupted by the hard inputs below.
+sim::SceneSpec straight_walk() {
+    sim::SceneSpec spec;
+    spec.route = sim::named_route("straight");
+    spec.seed = 3;
+    return spec;
+}
+
 TEST(SlamRecordHardInputs, BlackFramesNeverInitialize) {
     slam::Recorder rec(plain_settings(), {.sequential = true});
     const cv::Mat black(480, 640, CV_8U, cv::Scalar(0));
@@ -286,10 +294,7 @@ TEST(SlamRecordHardInputs, AFrozenCameraWaitsInsteadOfInitializing) {
 }
 
 TEST(SlamRecordHardInputs, BlackoutMidWalkIsLostThenRecovers) {
-    sim::SceneSpec spec;
-    spec.route = sim::named_route("straight");
-    spec.seed = 3;
-    sim::Simulation simulation(spec, {}, sim::PhotoLibrary{});
+    sim::Simulation simulation(straight_walk(), {}, sim::PhotoLibrary{});
     slam::Recorder rec(plain_settings(), {.sequential = true});
     cv::Mat grey;
     const cv::Mat black(480, 640, CV_8U, cv::Scalar(0));
@@ -314,10 +319,7 @@ TEST(SlamRecordHardInputs, BlackoutMidWalkIsLostThenRecovers) {
 // A fast head turn (25 degrees a frame, 750 deg/s, for half a second) mid-walk: each frame is either
 // tracked with the right rotation or lost with a reason, and once the walk goes on the tracker is back.
 TEST(SlamRecordHardInputs, AFastHeadTurnIsTrackedOrLostThenRecovers) {
-    sim::SceneSpec spec;
-    spec.route = sim::named_route("straight");
-    spec.seed = 3;
-    sim::Simulation simulation(spec, {}, sim::PhotoLibrary{});
+    sim::Simulation simulation(straight_walk(), {}, sim::PhotoLibrary{});
     slam::Recorder rec(plain_settings(), {.sequential = true});
     cv::Mat grey;
     const std::size_t spin_from = 70, spin_frames = 15;

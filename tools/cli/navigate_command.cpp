@@ -56,6 +56,7 @@ void run(const NavigateArgs& a) {
     options.guide.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
     options.warn_distance_m = a.warn_m;
     options.cues.directions = *guidance::direction_words_from(a.directions);  // checked by CLI11
+    options.with_detections = detector != nullptr;
     session::NavigationSession navigation(*loaded, std::move(geometry), options);
     const guidance::Route& route = navigation.guide().route();
     std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2
