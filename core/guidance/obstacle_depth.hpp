@@ -4,7 +4,8 @@
 // pair whose baseline is the user's own walk. The box-foot method (obstacle_distance.hpp) needs the
 // obstacle's foot on the floor and in view; this needs only some texture on the obstacle. Features
 // of what is behind it also fall in the box, so the obstacle is taken at the near end of the
-// triangulated depths (a low quantile: robust to a stray near match, unlike the nearest point).
+// triangulated depths (a low quantile of those that other points agree with: robust to stray near
+// matches, unlike the nearest point).
 
 #include <optional>
 
@@ -27,12 +28,18 @@ struct FeatureDepthOptions {
     double ratio = 0.85;           // best to second best (distinct matches only)
     double max_epipolar_px = 2.0;  // distance of the match from the epipolar line
     int min_points = 6;
+    // The depth taken: this quantile of the depths that at least min_neighbours others agree with,
+    // within the relative window (at least half of min_points must remain).
     double near_quantile = 0.3;
+    int min_neighbours = 2;
+    double depth_window = 0.15;
 };
 
 struct FeatureDepth {
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();  // map frame, at the chosen depth
-    int points = 0;                                   // triangulated inside the box
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  // map frame: the chosen point (its distance)
+    Eigen::Vector3d bearing =
+        Eigen::Vector3d::UnitZ();  // map frame: unit ray of the box centre (its direction)
+    int points = 0;                // triangulated inside the box
 };
 
 // `camera` is the ideal pinhole of the undistorted feature coordinates; `box` is in the detector's

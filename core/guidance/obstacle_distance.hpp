@@ -46,4 +46,18 @@ std::optional<ObstacleEstimate> estimate_obstacle_at(const GroundFrame& frame,
                                                      double user_route_s,
                                                      const ObstacleOptions& options = {});
 
+// The same for an obstacle as far away as `where` (map frame) in the direction of `bearing` (a map
+// frame ray from the camera): the distance of the nearest part found, the direction of the whole.
+std::optional<ObstacleEstimate> estimate_obstacle_towards(const GroundFrame& frame,
+                                                          const Eigen::Isometry3d& camera_to_world,
+                                                          const Eigen::Vector3d& where,
+                                                          const Eigen::Vector3d& bearing, const Route& route,
+                                                          double user_route_s,
+                                                          const ObstacleOptions& options = {});
+
+// The same for a ground point (a tracked obstacle's filtered place), seen from `user` (ground metres).
+ObstacleEstimate estimate_obstacle_on_ground(const Eigen::Vector2d& ground, const Eigen::Vector2d& user,
+                                             const Route& route, double user_route_s,
+                                             const ObstacleOptions& options = {});
+
 }  // namespace blindnav::guidance

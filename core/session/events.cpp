@@ -32,6 +32,8 @@ nlohmann::ordered_json frame_event(const NavigationStep& s, double metres_per_un
         if (o.estimate) {
             j["distance_m"] = o.estimate->distance_m;
             j["on_path"] = o.estimate->on_path;
+            j["track"] = o.track;
+            j["confirmed"] = o.confirmed;
         }
         obstacles.push_back(std::move(j));
     }

@@ -63,8 +63,9 @@ std::optional<std::pair<guidance::ObstacleEstimate, const char*>> NavigationSess
             guidance::obstacle_from_features(ideal_camera_, {now->camera_to_world, &now->features},
                                              {before->camera_to_world, &before->features}, d.box);
         if (depth) {
-            if (auto e = guidance::estimate_obstacle_at(guide_.frame(), now->camera_to_world, depth->point,
-                                                        guide_.route(), user_route_s))
+            if (auto e =
+                    guidance::estimate_obstacle_towards(guide_.frame(), now->camera_to_world, depth->point,
+                                                        depth->bearing, guide_.route(), user_route_s))
                 return std::make_pair(*e, "features");
         }
     }
@@ -92,21 +93,31 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
 
     std::optional<guidance::ObstacleWarning> warning;
     if (detections && s.guidance.valid) {
+        std::vector<Eigen::Vector2d> placements;
         for (const DetectedObject& d : *detections) {
             ObstacleReport report{d, std::nullopt};
             if (auto placed = place(d, detections_t, s.guidance.route_s)) {
                 report.estimate = placed->first;
                 report.method = placed->second;
-                // Distance from where the user is now, not where the detector saw it from.
-                report.estimate->distance_m = (report.estimate->ground - s.guidance.position).norm();
-            }
-            if (report.estimate && report.estimate->on_path &&
-                report.estimate->distance_m < options_.warn_distance_m &&
-                (!warning || report.estimate->distance_m < warning->distance_m)) {
-                warning =
-                    guidance::ObstacleWarning{d.label, report.estimate->distance_m, report.estimate->ground};
+                placements.push_back(placed->first.ground);
             }
             s.obstacles.push_back(std::move(report));
+        }
+        const std::vector<guidance::TrackedObstacle> tracked = tracks_.update(detections_t, placements);
+        std::size_t next = 0;
+        for (ObstacleReport& report : s.obstacles) {
+            if (!report.estimate)
+                continue;
+            const guidance::TrackedObstacle& k = tracked[next++];
+            report.track = k.id;
+            report.confirmed = k.confirmed;
+            // From where the user is now, not where the detector saw it from.
+            report.estimate = guidance::estimate_obstacle_on_ground(k.ground, s.guidance.position,
+                                                                    guide_.route(), s.guidance.route_s);
+            const guidance::ObstacleEstimate& e = *report.estimate;
+            if (k.confirmed && e.on_path && e.distance_m < options_.warn_distance_m &&
+                (!warning || e.distance_m < warning->distance_m))
+                warning = guidance::ObstacleWarning{report.object.label, e.distance_m, e.ground};
         }
     }
     s.cue = cues_.update(t, s.quality, s.guidance, warning);

@@ -15,6 +15,7 @@
 #include "core/guidance/guide.hpp"
 #include "core/guidance/obstacle_depth.hpp"
 #include "core/guidance/obstacle_distance.hpp"
+#include "core/guidance/obstacle_tracks.hpp"
 #include "core/session/route_session.hpp"
 #include "core/slam/localizer.hpp"
 
@@ -32,6 +33,10 @@ struct ObstacleReport {
     // Nothing: neither triangulated features nor a foot on the floor in view placed it.
     std::optional<guidance::ObstacleEstimate> estimate;
     const char* method = "none";  // "features" (triangulated, obstacle_depth.hpp) or "foot" (box foot)
+    // Placed detections are followed from run to run (obstacle_tracks.hpp): the estimate is the
+    // track's filtered place, and only a confirmed track is warned of.
+    int track = 0;
+    bool confirmed = false;
 };
 
 struct NavigationOptions {
@@ -88,6 +93,7 @@ class NavigationSession {
     slam::Localizer localizer_;
     guidance::Guide guide_;
     guidance::CuePolicy cues_;
+    guidance::ObstacleTracks tracks_;
     std::deque<PastView> recent_;  // trusted frames of the last 1.5 s: poses and features
 };
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "core/common/error.hpp"
 #include "core/geometry/ground_plane.hpp"
+#include "core/sim/cutouts.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/world_builder.hpp"
 
@@ -75,6 +77,8 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
     return out;
 }
 
+// The photos obstacle boards show: those with a life-size cut-out (person, dog) first, then the
+// horses as a poster board; any photo when none of these is there.
 std::vector<std::string> obstacle_photos(const PhotoLibrary& photos) {
     std::vector<std::string> out;
     for (const char* name : {"person.jpg", "dog.jpg", "horses.jpg"}) {
@@ -86,16 +90,37 @@ std::vector<std::string> obstacle_photos(const PhotoLibrary& photos) {
     return out;
 }
 
-// One board on the route where each excursion peaks (the walker steps round it), and boards
-// beside the route elsewhere.
+// Width and height of a life-size cut-out of `photo`, scaled by `scale` (people and dogs differ).
+std::optional<Eigen::Vector2d> cutout_size(const std::string& photo, const PhotoLibrary& photos,
+                                           double scale) {
+    const std::optional<Cutout> cutout = find_cutout(photo);
+    const auto it = std::find(photos.names.begin(), photos.names.end(), photo);
+    if (!cutout || it == photos.names.end())
+        return std::nullopt;
+    const cv::Rect px =
+        cutout_pixels(*cutout, photos.colour[static_cast<std::size_t>(it - photos.names.begin())].size());
+    const double height = cutout->height_m * scale;
+    return Eigen::Vector2d(height * px.width / px.height, height);
+}
+
+// One board on the route where each excursion peaks (the walker steps round it): a life-size
+// person or dog when the photos allow; and boards beside the route elsewhere.
 std::vector<Obstacle> place_obstacles(const SceneSpec& spec, const WalkPlan& plan, const PhotoLibrary& photos,
                                       cv::RNG& rng) {
     const std::vector<std::string> pics = obstacle_photos(photos);
+    std::vector<std::string> on_route_pics;
+    for (const std::string& p : pics) {
+        if (find_cutout(p))
+            on_route_pics.push_back(p);
+    }
+    if (on_route_pics.empty())
+        on_route_pics = pics;
     std::size_t next_pic = static_cast<std::size_t>(rng.uniform(0, 16));
     auto make = [&](double s, double lateral, bool on_route) {
         Obstacle o;
-        if (!pics.empty()) {
-            o.photo = pics[next_pic++ % pics.size()];
+        const std::vector<std::string>& from = on_route ? on_route_pics : pics;
+        if (!from.empty()) {
+            o.photo = from[next_pic++ % from.size()];
             o.label = photo_class(o.photo);
         } else {
             o.label = "board";
@@ -103,8 +128,13 @@ std::vector<Obstacle> place_obstacles(const SceneSpec& spec, const WalkPlan& pla
         const Eigen::Vector2d dir = plan.centre.direction_at(s);
         o.centre = plan.centre.point_at(s) + lateral * geometry::right_of(dir);
         o.facing = -dir;
+        // Drawn for every board, so that the scene's other draws do not depend on the photos.
         o.width = rng.uniform(0.5, 0.7);
         o.height = rng.uniform(1.2, 1.8);
+        if (const auto size = cutout_size(o.photo, photos, rng.uniform(0.9, 1.1))) {
+            o.width = size->x();
+            o.height = size->y();
+        }
         o.on_route = on_route;
         return o;
     };

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/geometry/polyline.hpp"
+#include "core/sim/cutouts.hpp"
 #include "core/sim/route.hpp"
 
 namespace blindnav::sim {
@@ -211,7 +212,8 @@ void build_outdoor(const SceneSpec& spec, StructureBuilder& b) {
     }
 }
 
-// The board's face: grey-noise poster board with the photo fitted to its width.
+// The board's face: a cut-out of the photo's subject, or a grey-noise poster board with the
+// photo fitted to its width.
 cv::Mat board_texture(const Obstacle& o, const PhotoLibrary& photos, double tpm, cv::RNG& rng) {
     const cv::Size size(std::max(8, static_cast<int>(o.width * tpm)),
                         std::max(8, static_cast<int>(o.height * tpm)));
@@ -223,6 +225,11 @@ cv::Mat board_texture(const Obstacle& o, const PhotoLibrary& photos, double tpm,
         return img;
     }
     const cv::Mat& photo = photos.colour[static_cast<std::size_t>(it - photos.names.begin())];
+    if (const std::optional<Cutout> cutout = find_cutout(o.photo)) {
+        // A life-size cut-out: the subject's crop fills the whole board.
+        cv::resize(photo(cutout_pixels(*cutout, photo.size())), img, size, 0, 0, cv::INTER_AREA);
+        return img;
+    }
     const int w = size.width;
     const int h = std::min(size.height,
                            static_cast<int>(std::lround(static_cast<double>(photo.rows) * w / photo.cols)));

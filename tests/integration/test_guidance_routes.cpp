@@ -3,6 +3,7 @@
 // simulator's labels (computed from its own geometry) and against the bars.
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 #include <set>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/guidance/guide.hpp"
 #include "core/guidance/obstacle_depth.hpp"
 #include "core/guidance/obstacle_distance.hpp"
+#include "core/guidance/obstacle_tracks.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/support/guidance_score.hpp"
@@ -390,6 +392,57 @@ TEST(ObstacleDepth, TriangulatesTheBoardNotTheWallBehindIt) {
     EXPECT_NEAR(depth->point.z(), 3.0, 0.05);
     // Standing still there is no baseline: nothing rather than a guess.
     EXPECT_FALSE(guidance::obstacle_from_features(cam, {now, &fn}, {now, &fn}, box).has_value());
+    // The direction is the box centre's, on the board's axis (x = 0, 3 m ahead), wherever on the
+    // board the point at the chosen distance lies.
+    const Eigen::Vector3d to_board = (Eigen::Vector3d(0, 1.2, 3.0) - now.translation()).normalized();
+    EXPECT_GT(depth->bearing.dot(to_board), std::cos(0.5 * std::numbers::pi / 180));
+}
+
+// Obstacle tracks: a person walked towards at 1 m/s, seen at 10 Hz, with one run placed at a fifth
+// of its distance and one false detection elsewhere.
+TEST(ObstacleTracks, OneBadRunNeitherStartsNorMovesAWarning) {
+    guidance::ObstacleTracks tracks;
+    const Eigen::Vector2d person(0.0, 5.0);
+    // First sight: a track, not yet confirmed (the detector may have seen a person in a tile).
+    auto r = tracks.update(0.0, {person});
+    ASSERT_EQ(r.size(), 1u);
+    EXPECT_FALSE(r[0].confirmed);
+    const int id = r[0].id;
+    r = tracks.update(0.1, {person});
+    EXPECT_TRUE(r[0].confirmed);
+    EXPECT_EQ(r[0].id, id);
+    EXPECT_NEAR((r[0].ground - person).norm(), 0.0, 1e-12);
+    // A placement far off (wrong matches in a turn) starts its own unconfirmed track; the person's
+    // track, seen in the same run, keeps its place.
+    r = tracks.update(0.2, {Eigen::Vector2d(0.0, 1.0), person + Eigen::Vector2d(0.05, 0.0)});
+    ASSERT_EQ(r.size(), 2u);
+    EXPECT_NE(r[0].id, id);
+    EXPECT_FALSE(r[0].confirmed);
+    EXPECT_EQ(r[1].id, id);
+    EXPECT_TRUE(r[1].confirmed);
+    EXPECT_NEAR((r[1].ground - person).norm(), 0.0, 0.05);
+    // An outlier within the gate continues the track but the median of three does not follow it.
+    r = tracks.update(0.3, {person + Eigen::Vector2d(0.0, -0.7)});
+    EXPECT_EQ(r[0].id, id);
+    EXPECT_NEAR((r[0].ground - person).norm(), 0.0, 0.051);
+    // Not seen for longer than forget_s: the next sighting starts afresh, unconfirmed.
+    r = tracks.update(1.5, {person});
+    EXPECT_NE(r[0].id, id);
+    EXPECT_FALSE(r[0].confirmed);
+    EXPECT_EQ(tracks.size(), 1u);
+}
+
+TEST(ObstacleTracks, TwoObstaclesSideBySideKeepTheirOwnTracks) {
+    guidance::ObstacleTracks tracks;
+    const Eigen::Vector2d a(-0.6, 4.0), b(0.6, 4.0);
+    const auto first = tracks.update(0.0, {a, b});
+    ASSERT_EQ(first.size(), 2u);
+    EXPECT_NE(first[0].id, first[1].id);
+    // Reported in the other order, each continues its own track.
+    const auto next = tracks.update(0.1, {b + Eigen::Vector2d(0, -0.1), a + Eigen::Vector2d(0, -0.1)});
+    EXPECT_EQ(next[0].id, first[1].id);
+    EXPECT_EQ(next[1].id, first[0].id);
+    EXPECT_TRUE(next[0].confirmed && next[1].confirmed);
 }
 
 }  // namespace
