@@ -19,7 +19,8 @@ Eigen::Vector2d ObstacleTracks::Track::position() const {
     return {median(x), median(y)};
 }
 
-std::vector<TrackedObstacle> ObstacleTracks::update(double t, const std::vector<Eigen::Vector2d>& placements) {
+std::vector<TrackedObstacle> ObstacleTracks::update(double t,
+                                                    const std::vector<Eigen::Vector2d>& placements) {
     std::erase_if(tracks_, [&](const Track& k) { return t - k.last_t > options_.forget_s || t < k.last_t; });
     // Greedy nearest-first association, each track continued at most once per run.
     std::vector<int> track_of(placements.size(), -1);

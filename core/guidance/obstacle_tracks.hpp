@@ -14,10 +14,10 @@
 namespace blindnav::guidance {
 
 struct TrackOptions {
-    double gate_m = 0.8;           // a placement this near a track's position continues it
-    double forget_s = 1.0;         // a track not seen for this long is dropped
-    int confirm_hits = 2;          // seen this many times (within forget_s of each other) to be warned of
-    std::size_t median_of = 3;     // the track's position: component-wise median of its last placements
+    double gate_m = 0.8;        // a placement this near a track's position continues it
+    double forget_s = 1.0;      // a track not seen for this long is dropped
+    int confirm_hits = 2;       // seen this many times (within forget_s of each other) to be warned of
+    std::size_t median_of = 3;  // the track's position: component-wise median of its last placements
 };
 
 struct TrackedObstacle {

@@ -1,5 +1,6 @@
 // Obstacles with the real detector (Yolo-Fastest from ../shared/models) on the synthetic routes'
-// navigate walks, where photo boards of people and animals stand beside and on the route: the
+// navigate walks, where life-size cut-outs of a person or a dog stand on the route and photo boards
+// beside it: the
 // issue's bars (on-path obstacles warned before 1.5 m; distance within 15 % at 1-4 m), measured on
 // the real pipeline (localization in the recorded map, its floor and scale) and, beside it, on the
 // ground-truth poses with the same detections. Skipped with a message when the models are absent.
@@ -17,6 +18,7 @@
 #include "core/feature/orb_extractor.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/guidance/obstacle_depth.hpp"
+#include "core/guidance/obstacle_tracks.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
 #include "core/session/navigation_session.hpp"
@@ -90,9 +92,10 @@ bool warns_of(const session::NavigationStep& s, const sim::FrameLabel& label, in
 
 struct RouteOutcome {
     Tally pipeline, truth;
-    int on_route = 0;        // boards on the route
-    int seen_in_time = 0;    // of them, seen face-on from beyond 1.5 m for at least 0.5 s
-    int warned_in_time = 0;  // of those, warned of before 1.5 m
+    int on_route = 0;              // boards on the route
+    int seen_in_time = 0;          // of them, seen face-on from beyond 1.5 m for at least 0.5 s
+    int warned_in_time = 0;        // of those, warned of before 1.5 m
+    int truth_warned_in_time = 0;  // the same with the true poses
 };
 
 // Records the route's map, then walks its navigate pass with the detector on every third frame.
@@ -150,6 +153,55 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
     std::map<int, double> first_warning_m;  // on-route board -> true distance when first warned
     std::map<int, double> closest_m;        // on-route board -> nearest the walker came while it was ahead
     std::map<int, int> face_on_frames;      // on-route board -> frames in view, face-on, beyond 1.5 m
+    // A detection placed with the true poses: triangulated features, else the box foot.
+    const camera::PinholeCamera ideal(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
+    auto true_estimate = [&](const guidance::ImageBox& box,
+                             double route_s) -> std::optional<guidance::ObstacleEstimate> {
+        const TrueView& now = true_views.back();
+        const TrueView* before = nullptr;
+        for (const TrueView& v : true_views) {
+            if ((v.pose.translation() - now.pose.translation()).norm() >=
+                session::NavigationOptions{}.min_baseline_m)
+                before = &v;
+        }
+        if (before != nullptr) {
+            if (auto depth = guidance::obstacle_from_features(ideal, {now.pose, &now.features},
+                                                              {before->pose, &before->features}, box)) {
+                if (auto e = guidance::estimate_obstacle_towards(truth_frame, now.pose, depth->point,
+                                                                 depth->bearing, truth_route, route_s))
+                    return e;
+            }
+        }
+        return guidance::estimate_obstacle(truth_frame, cam, now.pose, box, truth_route, route_s);
+    };
+    // The warning the session would give on the true poses (index of the detection): the nearest
+    // confirmed track on the path within the warning distance.
+    guidance::ObstacleTracks true_tracks;
+    std::map<int, double> first_true_warning_m;
+    auto note_true_warning = [&](const std::vector<std::optional<guidance::ObstacleEstimate>>& estimates,
+                                 const Eigen::Vector2d& walker, const sim::FrameLabel& label,
+                                 double t) -> std::optional<std::size_t> {
+        std::vector<Eigen::Vector2d> placements;
+        std::vector<std::size_t> placed;
+        for (std::size_t j = 0; j < estimates.size(); ++j) {
+            if (estimates[j]) {
+                placements.push_back(estimates[j]->ground);
+                placed.push_back(j);
+            }
+        }
+        const auto tracked = true_tracks.update(t, placements);
+        double nearest = session::NavigationOptions{}.warn_distance_m;
+        std::optional<std::size_t> warned;
+        for (std::size_t n = 0; n < tracked.size(); ++n) {
+            const guidance::ObstacleEstimate e =
+                guidance::estimate_obstacle_on_ground(tracked[n].ground, walker, truth_route, label.route_s);
+            if (tracked[n].confirmed && e.on_path && e.distance_m < nearest) {
+                nearest = e.distance_m;
+                warned = placed[n];
+            }
+        }
+        return warned;
+    };
     double hint = 0;
     for (std::size_t i = 0; i < sim.frame_count(sim::Pass::navigate); ++i) {
         const sim::RenderedFrame f = sim.frame(sim::Pass::navigate, i);
@@ -157,8 +209,8 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
         const sim::FrameLabel label = sim.label(f.camera_to_world, hint, nullptr);
         hint = label.route_s;
         std::vector<session::DetectedObject> seen;
-        // 10 Hz, as the daemon's detector thread at most; on the colour frame (the daemon now gives it
-        // the grey one, where Yolo-Fastest finds these small photos a few times per walk only).
+        // 10 Hz, as the daemon's detector thread at most; on the colour frame (the daemon gives it the
+        // grey one: measured on these walks, as good; see the figures at the end).
         const bool detect_now = i % 3 == 0;
         if (detect_now) {
             for (const auto& d : detector.detect(f.bgr))
@@ -192,7 +244,20 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
         extractor.extract(grey, true_views.emplace_back(TrueView{f.t, f.camera_to_world, {}}).features);
         while (true_views.front().t < f.t - 1.5)
             true_views.pop_front();
-        for (const session::ObstacleReport& r : s.obstacles) {
+        // The same detections placed with the true poses and followed by their own tracks.
+        std::vector<std::optional<guidance::ObstacleEstimate>> true_estimates;
+        for (const session::ObstacleReport& r : s.obstacles)
+            true_estimates.push_back(true_estimate(r.object.box, label.route_s));
+        if (const auto j =
+                detect_now ? note_true_warning(true_estimates, walker, label, f.t) : std::nullopt) {
+            if (const sim::ObstacleInView* b = board_of(f.label, s.obstacles[*j].object)) {
+                const sim::Obstacle& o = sim.obstacles()[static_cast<std::size_t>(b->obstacle)];
+                if (o.on_route && !first_true_warning_m.count(b->obstacle))
+                    first_true_warning_m[b->obstacle] = (o.centre - walker).norm();
+            }
+        }
+        for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
+            const session::ObstacleReport& r = s.obstacles[j];
             const sim::ObstacleInView* board = board_of(f.label, r.object);
             if (board == nullptr || board->distance_m < 1.0 || board->distance_m > 4.0)
                 continue;
@@ -202,32 +267,10 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
                 pipeline.by_features += std::string(r.method) == "features";
                 pipeline.add(r.estimate->distance_m, board->distance_m);
             }
-            // The same detection with the true poses.
             ++truth.matched;
-            const TrueView& now = true_views.back();
-            const TrueView* before = nullptr;
-            for (const TrueView& v : true_views) {
-                if ((v.pose.translation() - now.pose.translation()).norm() >=
-                    session::NavigationOptions{}.min_baseline_m)
-                    before = &v;
-            }
-            std::optional<guidance::ObstacleEstimate> e;
-            if (before != nullptr) {
-                if (auto depth = guidance::obstacle_from_features(
-                        camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(),
-                                              cam.height()),
-                        {now.pose, &now.features}, {before->pose, &before->features}, r.object.box)) {
-                    e = guidance::estimate_obstacle_towards(truth_frame, now.pose, depth->point,
-                                                            depth->bearing, truth_route, label.route_s);
-                    truth.by_features += e.has_value();
-                }
-            }
-            if (!e)
-                e = guidance::estimate_obstacle(truth_frame, cam, now.pose, r.object.box, truth_route,
-                                                label.route_s);
-            if (e) {
+            if (true_estimates[j]) {
                 ++truth.placed;
-                truth.add(e->distance_m, board->distance_m);
+                truth.add(true_estimates[j]->distance_m, board->distance_m);
             }
         }
     }
@@ -235,9 +278,9 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
               << " detections of boards at 1-4 m placed (" << pipeline.by_features << " by features), "
               << 100 * pipeline.share_within(0.15) << " % within 15 %, median error "
               << 100 * pipeline.median() << " %\n"
-              << route << ", true poses: " << truth.placed << "/" << truth.matched << " placed ("
-              << truth.by_features << " by features), " << 100 * truth.share_within(0.15)
-              << " % within 15 %, median error " << 100 * truth.median() << " %\n";
+              << route << ", true poses: " << truth.placed << "/" << truth.matched << " placed, "
+              << 100 * truth.share_within(0.15) << " % within 15 %, median error " << 100 * truth.median()
+              << " %\n";
     for (std::size_t k = 0; k < sim.obstacles().size(); ++k) {
         if (!sim.obstacles()[k].on_route)
             continue;
@@ -245,11 +288,13 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
         const int key = static_cast<int>(k);
         const double warned = first_warning_m.count(key) ? first_warning_m[key] : -1;
         const bool seen_in_time = face_on_frames[key] >= 15;
+        const double true_warned = first_true_warning_m.count(key) ? first_true_warning_m[key] : -1;
         std::cerr << route << ": on-route " << sim.obstacles()[k].label << ": first warned at " << warned
-                  << " m (nearest approach " << closest_m[key] << " m; face-on beyond 1.5 m for "
-                  << face_on_frames[key] << " frames)\n";
+                  << " m (true poses: " << true_warned << " m; nearest approach " << closest_m[key]
+                  << " m; face-on beyond 1.5 m for " << face_on_frames[key] << " frames)\n";
         out.seen_in_time += seen_in_time;
         out.warned_in_time += seen_in_time && warned >= 1.5;
+        out.truth_warned_in_time += seen_in_time && true_warned >= 1.5;
     }
     return out;
 }
@@ -263,7 +308,7 @@ TEST(ObstaclesWithTheDetector, OnTheFiveRoutesBoardsArePlacedWithin15PercentAndW
         GTEST_SKIP() << "../shared/models/" << kModel
                      << " or ../shared/photos is absent: detector check skipped";
     Tally pipeline, truth;
-    int on_route = 0, seen_in_time = 0, warned_in_time = 0;
+    int on_route = 0, seen_in_time = 0, warned_in_time = 0, truth_warned_in_time = 0;
     for (const char* route : {"straight", "L", "U", "square", "zigzag"}) {
         const RouteOutcome r = measure_route(route, model_dir.string(), photos_dir.string());
         // Each route: most of its boards placed, and within the bar most of the time.
@@ -279,23 +324,28 @@ TEST(ObstaclesWithTheDetector, OnTheFiveRoutesBoardsArePlacedWithin15PercentAndW
         on_route += r.on_route;
         seen_in_time += r.seen_in_time;
         warned_in_time += r.warned_in_time;
+        truth_warned_in_time += r.truth_warned_in_time;
     }
     std::cerr << "all routes: pipeline " << 100 * pipeline.share_within(0.15) << " % of "
               << pipeline.rel_errors.size() << " placements within 15 %, median error "
               << 100 * pipeline.median() << " %; true poses " << 100 * truth.share_within(0.15)
               << " %, median " << 100 * truth.median() << " %; on-route boards " << on_route
               << ", seen face-on in time " << seen_in_time << ", warned of before 1.5 m " << warned_in_time
-              << "\n";
+              << " (true poses " << truth_warned_in_time << ")\n";
     // Placement, the issue's bar: within 15 % at 1-4 m. Warnings, the issue's bar: every on-route
     // board warned before 1.5 m, for each one the walker saw face-on from beyond 1.5 m for 0.5 s (one
     // that comes into view only round a corner, nearer than that, cannot be warned of earlier by any
     // camera: L's dog right after its corner is seen edge-on only). The on-route boards are life-size
     // cut-outs of a person or a dog (core/sim/cutouts.hpp); before them (0.4 m photos on 0.6 m
-    // boards) the warnings came at 1.4 m. Measured figures: see the issue note.
+    // boards) the warnings came at 1.4 m. Measured (seed 3): pipeline 92.9 % of 155 placements within
+    // 15 %, median error 4.3 % (true poses 96.1 %, 4.2 %); 3 boards seen in time, all 3 warned at
+    // 2.4-2.5 m (true poses 2.4-2.6 m). On grey frames (what the daemon gives the detector) 93.9 %,
+    // 5.2 %, warned at 2.3-2.5 m.
     EXPECT_GE(pipeline.share_within(0.15), 0.85);
     EXPECT_LE(pipeline.median(), 0.08);
     EXPECT_GE(seen_in_time, 3);
     EXPECT_EQ(warned_in_time, seen_in_time);
+    EXPECT_EQ(truth_warned_in_time, seen_in_time);
 }
 
 }  // namespace
