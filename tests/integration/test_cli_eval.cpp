@@ -1,5 +1,10 @@
 // `blindnav eval` run as a user runs it, on the shared KITTI ground truth.
 
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -73,6 +78,46 @@ TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
         test::run_command(kExe + " eval ate --gt " + gt_.string() + " --est " + dir_.file("none.txt"), true);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("none.txt"), std::string::npos) << r.out;
+}
+
+// `eval routes` records a synthetic route per seed and reports each run and their median and worst:
+// two seeds of the straight route, procedural textures (no shared data needed).
+TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
+    const auto r = test::run_command(kExe + " eval routes --routes straight --seeds 4,5 --no-photos");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::vector<nlohmann::json> runs;
+    nlohmann::json summary;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.empty() || line.front() != '{')
+            continue;  // progress lines share the stream here
+        const auto j = nlohmann::json::parse(line);
+        (j.at("type") == "run" ? runs.emplace_back(j) : summary) = j;
+    }
+    ASSERT_EQ(runs.size(), 2u) << r.out;
+    std::vector<double> shares;
+    for (const auto& j : runs) {
+        EXPECT_EQ(j.at("route"), "straight");
+        EXPECT_GE(j.at("tracked").get<double>(), 0.95 * j.at("frames").get<double>());
+        EXPECT_NEAR(j.at("length_m").get<double>(), 11.0, 0.3);
+        // The straight route's bar (issue 4): ATE at most 0.15 % of the route.
+        EXPECT_LT(j.at("ate_percent").get<double>(), 0.15);
+        EXPECT_NEAR(j.at("ate_percent").get<double>(),
+                    100 * j.at("ate_mm").get<double>() / 1000 / j.at("length_m").get<double>(), 1e-9);
+        shares.push_back(j.at("ate_percent").get<double>());
+    }
+    EXPECT_EQ(runs[0].at("seed"), 4);
+    EXPECT_EQ(runs[1].at("seed"), 5);
+    ASSERT_TRUE(summary.contains("routes")) << r.out;
+    EXPECT_NEAR(summary.at("routes").at("straight").at("max_ate_percent").get<double>(),
+                std::max(shares[0], shares[1]), 1e-12);
+    EXPECT_NEAR(summary.at("median_ate_percent").get<double>(), 0.5 * (shares[0] + shares[1]), 1e-12);
+}
+
+TEST(CliEvalRoutes, AnUnknownRouteIsRefusedByName) {
+    const auto r = test::run_command(kExe + " eval routes --routes straight,spiral --seeds 1", true);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.out.find("spiral"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -108,6 +108,7 @@ void add_eval_command(CLI::App& app) {
     rpe->add_option("--delta-unit", rargs->delta_unit, "f (frames) or m (metres)")
         ->check(CLI::IsMember({"f", "m"}));
     rpe->callback([rargs] { run_rpe(*rargs); });
+    add_eval_routes(eval);
 }
 
 }  // namespace blindnav::cli

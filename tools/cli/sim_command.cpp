@@ -16,6 +16,7 @@
 #include "core/sim/sequence_writer.hpp"
 #include "core/sim/simulation.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/photo_paths.hpp"
 #include "tools/cli/progress.hpp"
 
 namespace blindnav::cli {
@@ -27,31 +28,6 @@ struct SimArgs {
     bool outdoor = false, no_photos = false, labels_only = false, seed_given = false;
     double k1 = 0, k2 = 0, fps = 30;
 };
-
-std::filesystem::path executable_dir() {
-    std::error_code ec;
-    return std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
-}
-
-// --textures, else $BLINDNAV_PHOTOS, else ../shared/photos from here or from the source tree.
-std::string find_photos(const SimArgs& a) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (a.no_photos)
-        return "";
-    if (!a.textures.empty()) {
-        if (!fs::is_directory(a.textures, ec))
-            throw Error(a.textures + ": --textures is not a folder");
-        return a.textures;
-    }
-    if (const char* env = std::getenv("BLINDNAV_PHOTOS"); env != nullptr && fs::is_directory(env, ec))
-        return env;
-    for (const fs::path& p : {fs::path("../shared/photos"), executable_dir() / "../../../shared/photos"}) {
-        if (fs::is_directory(p, ec))
-            return fs::weakly_canonical(p, ec).string();
-    }
-    return "";
-}
 
 void run(const SimArgs& a) {
     if (a.out.empty())
@@ -68,7 +44,7 @@ void run(const SimArgs& a) {
     }
     if (a.seed_given)
         spec.seed = a.seed;  // a scene file's own seed unless --seed is given
-    const std::string photo_dir = find_photos(a);
+    const std::string photo_dir = find_photos(a.textures, a.no_photos);
     std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed
               << ", textures: " << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
     const auto start = std::chrono::steady_clock::now();

@@ -1,0 +1,192 @@
+// `blindnav eval routes`: record-mode accuracy over several synthetic routes and seeds. One run of one
+// route says little (the same route rendered twice with tiny differences gave 7.6 and 22 mm), so SLAM
+// changes are judged on the median and the worst of several seeds per route.
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/common/error.hpp"
+#include "core/eval/trajectory_error.hpp"
+#include "core/io/trajectory_io.hpp"
+#include "core/sim/route.hpp"
+#include "core/sim/simulation.hpp"
+#include "core/slam/recorder.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/cli/photo_paths.hpp"
+#include "tools/cli/progress.hpp"
+
+namespace blindnav::cli {
+namespace {
+
+struct EvalRoutesArgs {
+    std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
+    std::vector<std::uint64_t> seeds{1, 2, 3};
+    std::string textures;
+    bool no_photos = false, threaded = false;
+    int features = 0;  // 0: the camera default (2000)
+};
+
+struct RunResult {
+    std::string route;
+    std::uint64_t seed = 0;
+    std::size_t frames = 0, tracked = 0, keyframes = 0;
+    int first_ok = -1, loops = 0;
+    double length_m = 0, ate_m = 0, scale = 0, seconds = 0;
+};
+
+RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
+                     const EvalRoutesArgs& a) {
+    sim::SceneSpec spec;
+    spec.name = route;
+    spec.route = sim::named_route(route);
+    spec.seed = seed;
+    sim::Simulation simulation(spec, {}, sim::load_photos(photos));
+    camera::CameraSettings settings;
+    settings.camera = simulation.camera().pinhole();
+    if (a.features > 0)
+        settings.orb.n_features = a.features;
+    slam::Recorder recorder(settings, {.sequential = !a.threaded});
+    RunResult r{route, seed};
+    io::Trajectory truth;
+    cv::Mat grey;
+    Progress progress(route + " seed " + std::to_string(seed));
+    const std::size_t n = simulation.frame_count(sim::Pass::record);
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < n; ++i) {
+        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
+        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
+        const slam::FrameRecord& fr = recorder.process(grey, Timestamp::from_seconds(f.t));
+        if (fr.state == slam::TrackingState::ok) {
+            ++r.tracked;
+            if (r.first_ok < 0)
+                r.first_ok = static_cast<int>(i);
+        }
+        truth.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+        progress.update(i + 1, n);
+    }
+    recorder.finish();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    io::Trajectory estimate;
+    for (const auto& [stamp, pose] : recorder.trajectory())
+        estimate.push_back({stamp.seconds(), pose});
+    r.frames = n;
+    r.keyframes = recorder.map().keyframe_count();
+    r.loops = recorder.loops();
+    r.length_m = simulation.recorded_path().length();
+    if (estimate.size() >= 3) {
+        const eval::AteResult ate = eval::absolute_trajectory_error(truth, estimate, {});
+        r.ate_m = ate.stats.rmse;
+        r.scale = ate.alignment.scale;
+    } else {
+        r.ate_m = -1;  // nothing to align: reported, and counted as a failure
+    }
+    return r;
+}
+
+nlohmann::ordered_json to_json(const RunResult& r) {
+    return {{"route", r.route},
+            {"seed", r.seed},
+            {"frames", r.frames},
+            {"tracked", r.tracked},
+            {"first_ok", r.first_ok},
+            {"keyframes", r.keyframes},
+            {"loops", r.loops},
+            {"length_m", r.length_m},
+            {"ate_mm", 1000 * r.ate_m},
+            {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
+            {"seconds", r.seconds}};
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : (v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+void run(const EvalRoutesArgs& a) {
+    const std::string photos = find_photos(a.textures, a.no_photos);
+    std::map<std::string, std::vector<double>> shares;  // route -> ATE % per seed
+    std::vector<double> all;
+    for (const std::string& route : a.routes) {
+        for (const std::uint64_t seed : a.seeds) {
+            const RunResult r = record_one(route, seed, photos, a);
+            nlohmann::ordered_json j = to_json(r);
+            j["type"] = "run";
+            std::cout << j.dump() << std::endl;
+            const double share = r.ate_m < 0 ? 100.0 : 100 * r.ate_m / r.length_m;
+            shares[route].push_back(share);
+            all.push_back(share);
+        }
+    }
+    nlohmann::ordered_json summary{{"type", "summary"}, {"seeds", a.seeds}, {"threaded", a.threaded}};
+    for (const std::string& route : a.routes) {
+        const auto& v = shares[route];
+        summary["routes"][route] = {{"median_ate_percent", median(v)},
+                                    {"max_ate_percent", *std::max_element(v.begin(), v.end())}};
+    }
+    summary["median_ate_percent"] = median(all);
+    summary["max_ate_percent"] = *std::max_element(all.begin(), all.end());
+    std::cout << summary.dump() << std::endl;
+}
+
+template <typename T>
+std::vector<T> parse_list(const std::string& text, const char* what) {
+    std::vector<T> out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        if constexpr (std::is_same_v<T, std::string>) {
+            out.push_back(item);
+        } else {
+            try {
+                std::size_t used = 0;
+                out.push_back(static_cast<T>(std::stoull(item, &used)));
+                if (used != item.size())
+                    throw std::invalid_argument(item);
+            } catch (const std::exception&) {
+                throw Error(std::string("--") + what + ": \"" + item + "\" is not a number");
+            }
+        }
+    }
+    if (out.empty())
+        throw Error(std::string("--") + what + " is empty");
+    return out;
+}
+
+}  // namespace
+
+void add_eval_routes(CLI::App* eval) {
+    auto a = std::make_shared<EvalRoutesArgs>();
+    auto routes = std::make_shared<std::string>("straight,L,U,square,zigzag");
+    auto seeds = std::make_shared<std::string>("1,2,3");
+    CLI::App* cmd = eval->add_subcommand(
+        "routes", "record synthetic routes over several seeds: ATE per run and its median and worst (JSON lines)");
+    cmd->add_option("--routes", *routes, "comma-separated: straight,L,U,square,zigzag");
+    cmd->add_option("--seeds", *seeds, "comma-separated scene seeds");
+    cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
+    cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
+    cmd->add_flag("--threaded", a->threaded, "mapping and loop closing in their threads (default: sequential)");
+    cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
+        ->check(CLI::Range(100, 10000));
+    cmd->callback([a, routes, seeds] {
+        a->routes = parse_list<std::string>(*routes, "routes");
+        for (const std::string& r : a->routes) {
+            const auto& names = sim::route_names();
+            if (std::find(names.begin(), names.end(), r) == names.end())
+                throw Error("--routes: unknown route \"" + r + "\" (straight, L, U, square, zigzag)");
+        }
+        a->seeds = parse_list<std::uint64_t>(*seeds, "seeds");
+        run(*a);
+    });
+}
+
+}  // namespace blindnav::cli
