@@ -1,8 +1,8 @@
 // Obstacles with the real detector (Yolo-Fastest from ../shared/models) on the synthetic routes'
 // navigate walks, where life-size cut-outs of a person or a dog stand on the route and photo boards
 // beside it: the bars (on-path obstacles warned before 1.5 m; distance within 15 % at 1-4 m),
-// measured on the real pipeline (localization in the recorded map, its floor and scale) and, beside it, on the
-// ground-truth poses with the same detections. Skipped with a message when the models are absent.
+// measured on the real pipeline (localization in the recorded map, its floor and scale) and, beside it, on
+// the ground-truth poses with the same detections. Skipped with a message when the models are absent.
 #include <algorithm>
 #include <cmath>
 #include <map>
