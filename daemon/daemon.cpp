@@ -95,8 +95,13 @@ Daemon::Daemon(DaemonConfig config, std::ostream& log)
 
     // The camera: a V4L2 device kept connected, or a replay (also settable from the control socket).
     if (config_.camera.source == "v4l2") {
-        drivers::V4l2Settings v4l2{config_.camera.device, camera_.camera.width(), camera_.camera.height(),
-                                   camera_.fps > 0 ? camera_.fps : 30, 4};
+        // Colour only when a detector will use it (tracking needs grey alone).
+        drivers::V4l2Settings v4l2{config_.camera.device,
+                                   camera_.camera.width(),
+                                   camera_.camera.height(),
+                                   camera_.fps > 0 ? camera_.fps : 30,
+                                   4,
+                                   detector_ != nullptr};
         source_ = std::make_unique<drivers::ReconnectingCamera>(
             [v4l2] { return std::make_unique<drivers::V4l2Camera>(v4l2); }, config_.camera.retry_s,
             [this](drivers::CameraLink link, const std::string& message) {
@@ -198,8 +203,9 @@ void Daemon::capture_loop() {
             std::lock_guard lock(source_mutex_);
             if (!pending_replay_.empty()) {
                 try {
-                    source_ = std::make_unique<drivers::ReplaySource>(drivers::ReplaySettings{
-                        pending_replay_, camera_.fps > 0 ? camera_.fps : 30, config_.camera.real_time});
+                    source_ = std::make_unique<drivers::ReplaySource>(
+                        drivers::ReplaySettings{pending_replay_, camera_.fps > 0 ? camera_.fps : 30,
+                                                config_.camera.real_time, detector_ != nullptr});
                     source_state_ = "streaming";
                 } catch (const Error& e) {
                     log_ << "camera: " << e.what() << std::endl;
@@ -225,7 +231,7 @@ void Daemon::capture_loop() {
                 // does not wait: the oldest frame makes room.
                 while (replay_fast_ && frames_.size_approx() >= frames_.capacity() - 1 && !stop_.load())
                     std::this_thread::sleep_for(std::chrono::microseconds(500));
-                frames_.push({std::move(r.frame.grey), r.frame.t, Clock::now()});
+                frames_.push({std::move(r.frame.grey), r.frame.t, Clock::now(), std::move(r.frame.bgr)});
                 captured_.fetch_add(1);
             }
         } else if (r.status == drivers::SourceStatus::ended ||
@@ -252,7 +258,7 @@ void Daemon::detector_loop() {
         DetectionBatch batch;
         batch.t = f->t;
         try {
-            for (const auto& d : detector_->detect(f->grey))
+            for (const auto& d : detector_->detect(f->bgr.empty() ? f->grey : f->bgr))
                 batch.objects.push_back({d.label, d.score, {d.box.x, d.box.y, d.box.width, d.box.height}});
         } catch (const std::exception& e) {
             log_ << "detector: " << e.what() << std::endl;

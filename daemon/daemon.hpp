@@ -52,6 +52,7 @@ struct PipelineFrame {
     cv::Mat grey;
     double t = 0;
     std::chrono::steady_clock::time_point captured{};
+    cv::Mat bgr;  // the colour frame for the detector, when the camera gives one (else it gets grey)
 };
 
 class Daemon {

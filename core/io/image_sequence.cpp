@@ -25,6 +25,23 @@ struct ListedImage {
     fs::path file;
 };
 
+// 8-bit grey, and BGR when the image has colour, from an image of 1, 3 or 4 channels of any depth.
+void to_grey_and_colour(cv::Mat image, SequenceImage* out) {
+    if (image.depth() != CV_8U) {
+        // 16-bit PNGs and the like: scaled to 8 bits as imread's grey mode does.
+        image.convertTo(image, CV_8U, image.depth() == CV_16U ? 1.0 / 256 : 1.0);
+    }
+    if (image.channels() == 1) {
+        out->grey = image;
+        return;
+    }
+    if (image.channels() == 4)
+        cv::cvtColor(image, out->bgr, cv::COLOR_BGRA2BGR);
+    else
+        out->bgr = image;
+    cv::cvtColor(out->bgr, out->grey, cv::COLOR_BGR2GRAY);
+}
+
 // Image files named in an index (or found in a folder), read one at a time.
 class ListedSequence final : public ImageSequence {
   public:
@@ -36,16 +53,27 @@ class ListedSequence final : public ImageSequence {
             return std::nullopt;
         }
         const ListedImage& item = images_[cursor_++];
+        if (colour_)
+            return read_colour(item);
         cv::Mat grey = cv::imread(item.file.string(), cv::IMREAD_GRAYSCALE);
         if (grey.empty()) {
             throw Error(item.file.string() + ": missing or unreadable image");
         }
-        return SequenceImage{item.t, std::move(grey), item.file.string()};
+        return SequenceImage{item.t, std::move(grey), {}, item.file.string()};
     }
     std::size_t size() const override { return images_.size(); }
     SequenceLayout layout() const override { return layout_; }
 
   private:
+    static SequenceImage read_colour(const ListedImage& item) {
+        cv::Mat image = cv::imread(item.file.string(), cv::IMREAD_UNCHANGED);
+        if (image.empty())
+            throw Error(item.file.string() + ": missing or unreadable image");
+        SequenceImage out{item.t, {}, {}, item.file.string()};
+        to_grey_and_colour(image, &out);
+        return out;
+    }
+
     std::vector<ListedImage> images_;
     SequenceLayout layout_;
     std::size_t cursor_ = 0;
@@ -83,16 +111,11 @@ class VideoSequence final : public ImageSequence {
             t = fps_ > 0 ? static_cast<double>(index_) / fps_ : last_t_ + 1e-3;
         }
         last_t_ = t;
-        cv::Mat grey;
-        if (frame.channels() == 1) {
-            grey = frame;
-        } else {
-            cv::cvtColor(frame, grey, frame.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-        }
-        if (grey.depth() != CV_8U) {
-            grey.convertTo(grey, CV_8U);
-        }
-        return SequenceImage{t, grey, path_ + ":frame " + std::to_string(index_++)};
+        SequenceImage out{t, {}, {}, path_ + ":frame " + std::to_string(index_++)};
+        to_grey_and_colour(frame, &out);
+        if (!colour_)
+            out.bgr.release();
+        return out;
     }
     std::size_t size() const override { return count_; }
     SequenceLayout layout() const override { return SequenceLayout::video; }
@@ -225,7 +248,9 @@ const char* to_string(SequenceLayout layout) {
     return "unknown";
 }
 
-std::unique_ptr<ImageSequence> open_image_sequence(const std::string& path, const SequenceOptions& options) {
+namespace {
+
+std::unique_ptr<ImageSequence> open_layout(const std::string& path, const SequenceOptions& options) {
     const fs::path p(path);
     std::error_code ec;
     if (fs::is_regular_file(p, ec)) {
@@ -247,6 +272,14 @@ std::unique_ptr<ImageSequence> open_image_sequence(const std::string& path, cons
         return open_euroc(p);
     }
     return open_folder(p, options.fps);
+}
+
+}  // namespace
+
+std::unique_ptr<ImageSequence> open_image_sequence(const std::string& path, const SequenceOptions& options) {
+    std::unique_ptr<ImageSequence> sequence = open_layout(path, options);
+    sequence->set_colour(options.colour);
+    return sequence;
 }
 
 }  // namespace blindnav::io

@@ -13,6 +13,7 @@ namespace blindnav::io {
 struct SequenceImage {
     double t = 0;        // seconds
     cv::Mat grey;        // CV_8UC1
+    cv::Mat bgr;         // CV_8UC3, only when colour was asked for and the image has it
     std::string origin;  // file name or "video:frame N", for messages
 };
 
@@ -22,6 +23,9 @@ const char* to_string(SequenceLayout layout);
 
 struct SequenceOptions {
     double fps = 0;  // for image folders (required there) and videos without container stamps
+    // Also keep the colour image (for the detector, trained on colour). The grey image is then
+    // converted from it (cv::cvtColor) rather than decoded as grey: the two can differ by one level.
+    bool colour = false;
 };
 
 class ImageSequence {
@@ -33,6 +37,11 @@ class ImageSequence {
     // Number of images when known in advance (0 when not, e.g. some videos).
     virtual std::size_t size() const = 0;
     virtual SequenceLayout layout() const = 0;
+
+    void set_colour(bool colour) { colour_ = colour; }
+
+  protected:
+    bool colour_ = false;
 };
 
 // Detects the layout of `path` and opens it. Throws blindnav::Error when nothing fits.

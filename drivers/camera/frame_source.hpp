@@ -14,6 +14,7 @@ struct CapturedFrame {
     cv::Mat grey;                // CV_8UC1, the camera's size
     double t = 0;                // seconds; a monotonic clock (driver timestamp) or the sequence's stamps
     std::uint64_t sequence = 0;  // counts every frame the source produced, to see drops
+    cv::Mat bgr;                 // CV_8UC3 for the detector, when the source was asked for colour and has it
 };
 
 enum class SourceStatus {

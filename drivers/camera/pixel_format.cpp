@@ -1,6 +1,7 @@
 #include "drivers/camera/pixel_format.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 
@@ -48,6 +49,35 @@ bool pixel_format_from_fourcc(std::uint32_t code, PixelFormat* format) {
     return false;
 }
 
+namespace {
+
+void check_uncompressed(PixelFormat format, std::size_t bytes, std::size_t w, std::size_t h,
+                        std::size_t stride) {
+    const std::size_t row = w * (format == PixelFormat::grey ? 1 : 2);
+    if (stride < row || bytes < stride * (h - 1) + row) {
+        throw Error(std::string("camera buffer: ") + to_string(format) + " " + std::to_string(w) + "x" +
+                    std::to_string(h) + " needs " + std::to_string(stride * (h - 1) + row) + " bytes, got " +
+                    std::to_string(bytes));
+    }
+}
+
+cv::Mat decode_jpeg(const std::uint8_t* data, std::size_t bytes, int width, int height, int mode) {
+    if (bytes == 0)
+        throw Error("camera buffer: empty JPEG frame");
+    const cv::Mat encoded(1, static_cast<int>(bytes), CV_8UC1, const_cast<std::uint8_t*>(data));
+    cv::Mat decoded = cv::imdecode(encoded, mode);
+    if (decoded.empty())
+        throw Error("camera buffer: a JPEG frame does not decode");
+    if (decoded.cols != width || decoded.rows != height) {
+        throw Error("camera buffer: JPEG frame is " + std::to_string(decoded.cols) + "x" +
+                    std::to_string(decoded.rows) + ", expected " + std::to_string(width) + "x" +
+                    std::to_string(height));
+    }
+    return decoded;
+}
+
+}  // namespace
+
 cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes, int width, int height,
                 std::size_t stride) {
     if (width <= 0 || height <= 0)
@@ -59,12 +89,7 @@ cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes,
         case PixelFormat::grey:
         case PixelFormat::yuyv: {
             const std::size_t bytes_per_pixel = format == PixelFormat::grey ? 1 : 2;
-            const std::size_t row = w * bytes_per_pixel;
-            if (stride < row || bytes < stride * (h - 1) + row) {
-                throw Error(std::string("camera buffer: ") + to_string(format) + " " + std::to_string(width) +
-                            "x" + std::to_string(height) + " needs " +
-                            std::to_string(stride * (h - 1) + row) + " bytes, got " + std::to_string(bytes));
-            }
+            check_uncompressed(format, bytes, w, h, stride);
             for (std::size_t y = 0; y < h; ++y) {
                 const std::uint8_t* src = data + y * stride;
                 std::uint8_t* dst = grey.ptr<std::uint8_t>(static_cast<int>(y));
@@ -77,20 +102,29 @@ cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes,
             }
             return grey;
         }
-        case PixelFormat::mjpeg: {
-            if (bytes == 0)
-                throw Error("camera buffer: empty JPEG frame");
-            const cv::Mat encoded(1, static_cast<int>(bytes), CV_8UC1, const_cast<std::uint8_t*>(data));
-            cv::Mat decoded = cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
-            if (decoded.empty())
-                throw Error("camera buffer: a JPEG frame does not decode");
-            if (decoded.cols != width || decoded.rows != height) {
-                throw Error("camera buffer: JPEG frame is " + std::to_string(decoded.cols) + "x" +
-                            std::to_string(decoded.rows) + ", expected " + std::to_string(width) + "x" +
-                            std::to_string(height));
-            }
-            return decoded;
+        case PixelFormat::mjpeg:
+            return decode_jpeg(data, bytes, width, height, cv::IMREAD_GRAYSCALE);
+    }
+    throw Error("camera buffer: unknown pixel format");
+}
+
+cv::Mat to_bgr(PixelFormat format, const std::uint8_t* data, std::size_t bytes, int width, int height,
+               std::size_t stride) {
+    if (width <= 0 || height <= 0)
+        throw Error("camera buffer: bad size " + std::to_string(width) + "x" + std::to_string(height));
+    switch (format) {
+        case PixelFormat::grey:
+            return {};
+        case PixelFormat::yuyv: {
+            check_uncompressed(format, bytes, static_cast<std::size_t>(width),
+                               static_cast<std::size_t>(height), stride);
+            const cv::Mat packed(height, width, CV_8UC2, const_cast<std::uint8_t*>(data), stride);
+            cv::Mat bgr;
+            cv::cvtColor(packed, bgr, cv::COLOR_YUV2BGR_YUYV);
+            return bgr;
         }
+        case PixelFormat::mjpeg:
+            return decode_jpeg(data, bytes, width, height, cv::IMREAD_COLOR);
     }
     throw Error("camera buffer: unknown pixel format");
 }

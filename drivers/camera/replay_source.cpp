@@ -7,7 +7,8 @@
 namespace blindnav::drivers {
 
 ReplaySource::ReplaySource(const ReplaySettings& settings)
-    : settings_(settings), sequence_(io::open_image_sequence(settings.path, {.fps = settings.fps})) {}
+    : settings_(settings),
+      sequence_(io::open_image_sequence(settings.path, {.fps = settings.fps, .colour = settings.colour})) {}
 
 CaptureResult ReplaySource::next() {
     CaptureResult r;
@@ -35,6 +36,7 @@ CaptureResult ReplaySource::next() {
     }
     r.status = SourceStatus::frame;
     r.frame.grey = std::move(img->grey);
+    r.frame.bgr = std::move(img->bgr);
     r.frame.t = img->t;
     r.frame.sequence = count_++;
     return r;

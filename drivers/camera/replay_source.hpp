@@ -15,6 +15,7 @@ struct ReplaySettings {
     std::string path;
     double fps = 30;        // for image folders without stamps
     bool real_time = true;  // false: as fast as possible
+    bool colour = false;    // also deliver colour frames (CapturedFrame::bgr) when the images have it
 };
 
 class ReplaySource final : public FrameSource {

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <vector>
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
@@ -10,6 +11,8 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 
@@ -62,9 +65,13 @@ V4l2Camera::~V4l2Camera() {
 }
 
 void V4l2Camera::negotiate() {
-    // The cheapest conversion first: GREY is copied, YUYV gives its luma, MJPEG must be decoded.
+    // The cheapest conversion first: GREY is copied, YUYV gives its luma, MJPEG must be decoded. With
+    // colour wanted, GREY comes last (it has none).
     std::string tried;
-    for (PixelFormat f : {PixelFormat::grey, PixelFormat::yuyv, PixelFormat::mjpeg}) {
+    const std::vector<PixelFormat> order =
+        settings_.colour ? std::vector{PixelFormat::yuyv, PixelFormat::mjpeg, PixelFormat::grey}
+                         : std::vector{PixelFormat::grey, PixelFormat::yuyv, PixelFormat::mjpeg};
+    for (PixelFormat f : order) {
         v4l2_format fmt{};
         fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
         fmt.fmt.pix.width = static_cast<std::uint32_t>(settings_.width);
@@ -169,9 +176,13 @@ CaptureResult V4l2Camera::next() {
         if (buf.index >= buffers_.size())
             throw Error(settings_.device + ": driver returned an unknown buffer");
         const auto* data = static_cast<const std::uint8_t*>(buffers_[buf.index].start);
-        r.frame.grey =
-            to_grey(format_, data, std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length),
-                    settings_.width, settings_.height, stride_);
+        const std::size_t bytes = std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length);
+        if (settings_.colour)
+            r.frame.bgr = to_bgr(format_, data, bytes, settings_.width, settings_.height, stride_);
+        if (format_ == PixelFormat::mjpeg && !r.frame.bgr.empty())
+            cv::cvtColor(r.frame.bgr, r.frame.grey, cv::COLOR_BGR2GRAY);  // decoded once
+        else
+            r.frame.grey = to_grey(format_, data, bytes, settings_.width, settings_.height, stride_);
         r.frame.t =
             static_cast<double>(buf.timestamp.tv_sec) + 1e-6 * static_cast<double>(buf.timestamp.tv_usec);
         r.frame.sequence = sequence_++;

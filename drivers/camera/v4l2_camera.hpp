@@ -18,6 +18,8 @@ struct V4l2Settings {
     int width = 640, height = 480;
     double fps = 30;
     unsigned buffers = 4;
+    // Also deliver colour frames (CapturedFrame::bgr): YUYV and MJPEG are then preferred to GREY.
+    bool colour = false;
 };
 
 class V4l2Camera final : public FrameSource {

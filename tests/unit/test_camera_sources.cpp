@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 #include "drivers/camera/reconnecting_camera.hpp"
@@ -39,7 +40,7 @@ class FlakySource final : public FrameSource {
     CaptureResult next() override {
         if (left_-- <= 0)
             return {SourceStatus::disconnected, {}, "unplugged"};
-        CaptureResult r{SourceStatus::frame, {cv::Mat(2, 2, CV_8UC1, cv::Scalar(7)), 0.1, 0}, {}};
+        CaptureResult r{SourceStatus::frame, {cv::Mat(2, 2, CV_8UC1, cv::Scalar(7)), 0.1, 0, {}}, {}};
         return r;
     }
     std::string describe() const override { return "flaky"; }
@@ -112,6 +113,42 @@ TEST(ReplaySource, PacesFramesByTheirTimestamps) {
             EXPECT_GE(s, 0.29);  // three 0.1 s gaps, never early
         }
     }
+}
+
+// With colour asked for, a replay of colour images gives the colour frame and the grey one made from
+// it; without, grey only (as tracking needs); grey images have no colour to give.
+TEST(ReplaySource, GivesColourFramesWhenAskedAndTheImagesHaveThem) {
+    const std::string dir = ::testing::TempDir() + "/replay-colour";
+    std::filesystem::create_directories(dir + "/colour");
+    std::filesystem::create_directories(dir + "/grey");
+    cv::Mat colour(6, 8, CV_8UC3, cv::Scalar(20, 120, 220));
+    colour.at<cv::Vec3b>(2, 3) = cv::Vec3b(200, 10, 50);
+    for (int i = 0; i < 2; ++i) {
+        cv::imwrite(dir + "/colour/" + std::to_string(i) + ".png", colour);
+        cv::imwrite(dir + "/grey/" + std::to_string(i) + ".png", cv::Mat(6, 8, CV_8UC1, cv::Scalar(90)));
+    }
+    cv::Mat expected_grey;
+    cv::cvtColor(colour, expected_grey, cv::COLOR_BGR2GRAY);
+
+    ReplaySource with({dir + "/colour", 30, false, true});
+    CaptureResult r = with.next();
+    ASSERT_EQ(r.status, SourceStatus::frame) << r.message;
+    ASSERT_EQ(r.frame.bgr.type(), CV_8UC3);
+    EXPECT_EQ(cv::norm(r.frame.bgr, colour, cv::NORM_INF), 0);  // PNG is lossless
+    ASSERT_EQ(r.frame.grey.type(), CV_8UC1);
+    EXPECT_EQ(cv::norm(r.frame.grey, expected_grey, cv::NORM_INF), 0);
+
+    ReplaySource without({dir + "/colour", 30, false, false});
+    r = without.next();
+    ASSERT_EQ(r.status, SourceStatus::frame);
+    EXPECT_TRUE(r.frame.bgr.empty());
+    EXPECT_EQ(r.frame.grey.type(), CV_8UC1);
+
+    ReplaySource grey({dir + "/grey", 30, false, true});
+    r = grey.next();
+    ASSERT_EQ(r.status, SourceStatus::frame);
+    EXPECT_TRUE(r.frame.bgr.empty());
+    EXPECT_EQ(r.frame.grey.at<std::uint8_t>(0, 0), 90);
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ namespace {
 struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
-    std::string textures;
+    std::string textures, traj_dir;
     bool no_photos = false, threaded = false;
     int features = 0;  // 0: the camera default (2000)
 };
@@ -79,6 +79,11 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     io::Trajectory estimate;
     for (const auto& [stamp, pose] : recorder.trajectory())
         estimate.push_back({stamp.seconds(), pose});
+    if (!a.traj_dir.empty()) {
+        const std::string stem = a.traj_dir + "/" + route + "_seed" + std::to_string(seed);
+        io::write_tum(stem + "_est.txt", estimate);
+        io::write_tum(stem + "_truth.txt", truth);
+    }
     r.frames = n;
     r.keyframes = recorder.map().keyframe_count();
     r.loops = recorder.loops();
@@ -94,22 +99,18 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
 }
 
 nlohmann::ordered_json to_json(const RunResult& r) {
-    return {{"route", r.route},
-            {"seed", r.seed},
-            {"frames", r.frames},
-            {"tracked", r.tracked},
-            {"first_ok", r.first_ok},
-            {"keyframes", r.keyframes},
-            {"loops", r.loops},
-            {"length_m", r.length_m},
-            {"ate_mm", 1000 * r.ate_m},
-            {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
+    return {{"route", r.route},         {"seed", r.seed},
+            {"frames", r.frames},       {"tracked", r.tracked},
+            {"first_ok", r.first_ok},   {"keyframes", r.keyframes},
+            {"loops", r.loops},         {"length_m", r.length_m},
+            {"ate_mm", 1000 * r.ate_m}, {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
             {"seconds", r.seconds}};
 }
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
-    return v.empty() ? 0 : (v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+    return v.empty() ? 0
+                     : (v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
 void run(const EvalRoutesArgs& a) {
@@ -169,12 +170,17 @@ void add_eval_routes(CLI::App* eval) {
     auto routes = std::make_shared<std::string>("straight,L,U,square,zigzag");
     auto seeds = std::make_shared<std::string>("1,2,3");
     CLI::App* cmd = eval->add_subcommand(
-        "routes", "record synthetic routes over several seeds: ATE per run and its median and worst (JSON lines)");
+        "routes",
+        "record synthetic routes over several seeds: ATE per run and its median and worst (JSON lines)");
     cmd->add_option("--routes", *routes, "comma-separated: straight,L,U,square,zigzag");
     cmd->add_option("--seeds", *seeds, "comma-separated scene seeds");
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
-    cmd->add_flag("--threaded", a->threaded, "mapping and loop closing in their threads (default: sequential)");
+    cmd->add_option("--traj-dir", a->traj_dir,
+                    "write each run's estimate and truth here (TUM: ROUTE_seedN_est.txt, _truth.txt)")
+        ->check(CLI::ExistingDirectory);
+    cmd->add_flag("--threaded", a->threaded,
+                  "mapping and loop closing in their threads (default: sequential)");
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
     cmd->callback([a, routes, seeds] {
