@@ -157,7 +157,7 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
                                      const std::optional<ObstacleWarning>& obstacle) {
     // Candidates in order of urgency; the first one that is due wins this frame.
     std::optional<Cue> pick;
-    double turn_ahead_offered = -1;
+    std::optional<double> turn_ahead_picked;  // the turn whose "In N metres" cue is this frame's pick
     auto offer = [&](std::optional<Cue> c) {
         if (!pick && c)
             pick = std::move(c);
@@ -222,8 +222,9 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
                              say_turn(ahead.angle_deg, options_.directions, slight),
                          "turn_ahead", "none");
             c.pan = ahead.angle_deg > 0 ? 0.5 : -0.5;  // a hint of the side, softer than the turn itself
+            if (!pick)
+                turn_ahead_picked = ahead.s;
             offer(c);
-            turn_ahead_offered = ahead.s;
         }
         if (next_progress_s_ < 0)
             next_progress_s_ = g.route_s + options_.progress_every_m;
@@ -246,8 +247,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             off_route_ = false;
         if (played->kind == CueKind::arrived)
             arrived_ = true;
-        if (played->kind == CueKind::turn && played->earcon == "turn_ahead") {
-            announced_turn_s_ = turn_ahead_offered;
+        if (turn_ahead_picked) {
+            announced_turn_s_ = *turn_ahead_picked;
             last_time_[static_cast<int>(CueKind::turn)] = -1e9;  // the turn itself may follow soon
         } else if (played->kind == CueKind::turn) {
             said_step_ = pending_step_;
