@@ -208,8 +208,8 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
         const sim::FrameLabel label = sim.label(f.camera_to_world, hint, nullptr);
         hint = label.route_s;
         std::vector<session::DetectedObject> seen;
-        // 10 Hz, as the daemon's detector thread at most; on the colour frame (the daemon gives it the
-        // grey one: measured on these walks, as good; see the figures at the end).
+        // 10 Hz, as the daemon's detector thread at most; on the colour frame, as the daemon gives it
+        // when the camera has colour (grey frames measured as good on these walks: figures at the end).
         const bool detect_now = i % 3 == 0;
         if (detect_now) {
             for (const auto& d : detector.detect(f.bgr))
@@ -338,8 +338,8 @@ TEST(ObstaclesWithTheDetector, OnTheFiveRoutesBoardsArePlacedWithin15PercentAndW
     // cut-outs of a person or a dog (core/sim/cutouts.hpp); before them (0.4 m photos on 0.6 m
     // boards) the warnings came at 1.4 m. Measured (seed 3): pipeline 92.9 % of 155 placements within
     // 15 %, median error 4.3 % (true poses 96.1 %, 4.2 %); 3 boards seen in time, all 3 warned at
-    // 2.4-2.5 m (true poses 2.4-2.6 m). On grey frames (what the daemon gives the detector) 93.9 %,
-    // 5.2 %, warned at 2.3-2.5 m.
+    // 2.4-2.5 m (true poses 2.4-2.6 m). On grey frames (a grey camera) 93.9 %, 5.2 %, warned at
+    // 2.3-2.5 m.
     EXPECT_GE(pipeline.share_within(0.15), 0.85);
     EXPECT_LE(pipeline.median(), 0.08);
     EXPECT_GE(seen_in_time, 3);
