@@ -1,6 +1,7 @@
 // `blindnav eval` run as a user runs it, on the shared KITTI ground truth.
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,6 +105,9 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_LT(j.at("ate_percent").get<double>(), 0.15);
         EXPECT_NEAR(j.at("ate_percent").get<double>(),
                     100 * j.at("ate_mm").get<double>() / 1000 / j.at("length_m").get<double>(), 1e-9);
+        // The automatic metric scale (eye height over the fitted floor) against the truth's: issue
+        // 7's bar is 2 %.
+        EXPECT_LT(std::abs(j.at("scale_error_percent").get<double>()), 2.0);
         shares.push_back(j.at("ate_percent").get<double>());
     }
     EXPECT_EQ(runs[0].at("seed"), 4);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "core/common/error.hpp"
 #include "core/eval/trajectory_error.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/recorder.hpp"
@@ -41,7 +43,10 @@ struct RunResult {
     std::uint64_t seed = 0;
     std::size_t frames = 0, tracked = 0, keyframes = 0;
     int first_ok = -1, loops = 0;
-    double length_m = 0, ate_m = 0, scale = 0, seconds = 0;
+    double length_m = 0, ate_m = 0, seconds = 0;
+    double true_scale = 0;  // metres per map unit, from the alignment with the truth
+    double eye_height_scale =
+        0;  // the same from the floor and the eye height, as navigate finds it (0: none)
 };
 
 RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
@@ -91,20 +96,35 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     if (estimate.size() >= 3) {
         const eval::AteResult ate = eval::absolute_trajectory_error(truth, estimate, {});
         r.ate_m = ate.stats.rmse;
-        r.scale = ate.alignment.scale;
+        r.true_scale = ate.alignment.scale;
     } else {
         r.ate_m = -1;  // nothing to align: reported, and counted as a failure
+    }
+    try {
+        // What a user's guidance would use: every metre said depends on it.
+        r.eye_height_scale =
+            session::route_geometry(recorder.map(), spec.eye_height, false, route).frame.metres_per_unit();
+    } catch (const Error& e) {
+        std::cerr << route << " seed " << seed << ": no automatic scale: " << e.what() << "\n";
     }
     return r;
 }
 
 nlohmann::ordered_json to_json(const RunResult& r) {
-    return {{"route", r.route},         {"seed", r.seed},
-            {"frames", r.frames},       {"tracked", r.tracked},
-            {"first_ok", r.first_ok},   {"keyframes", r.keyframes},
-            {"loops", r.loops},         {"length_m", r.length_m},
-            {"ate_mm", 1000 * r.ate_m}, {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
-            {"seconds", r.seconds}};
+    return {
+        {"route", r.route},
+        {"seed", r.seed},
+        {"frames", r.frames},
+        {"tracked", r.tracked},
+        {"first_ok", r.first_ok},
+        {"keyframes", r.keyframes},
+        {"loops", r.loops},
+        {"length_m", r.length_m},
+        {"ate_mm", 1000 * r.ate_m},
+        {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
+        {"scale_error_percent",
+         r.true_scale > 0 && r.eye_height_scale > 0 ? 100 * (r.eye_height_scale / r.true_scale - 1) : 100.0},
+        {"seconds", r.seconds}};
 }
 
 double median(std::vector<double> v) {
@@ -115,7 +135,8 @@ double median(std::vector<double> v) {
 
 void run(const EvalRoutesArgs& a) {
     const std::string photos = find_photos(a.textures, a.no_photos);
-    std::map<std::string, std::vector<double>> shares;  // route -> ATE % per seed
+    std::map<std::string, std::vector<double>> shares;        // route -> ATE % per seed
+    std::map<std::string, std::vector<double>> scale_errors;  // route -> |automatic scale error| %
     std::vector<double> all;
     for (const std::string& route : a.routes) {
         for (const std::uint64_t seed : a.seeds) {
@@ -125,14 +146,18 @@ void run(const EvalRoutesArgs& a) {
             std::cout << j.dump() << std::endl;
             const double share = r.ate_m < 0 ? 100.0 : 100 * r.ate_m / r.length_m;
             shares[route].push_back(share);
+            scale_errors[route].push_back(std::abs(j["scale_error_percent"].get<double>()));
             all.push_back(share);
         }
     }
     nlohmann::ordered_json summary{{"type", "summary"}, {"seeds", a.seeds}, {"threaded", a.threaded}};
     for (const std::string& route : a.routes) {
         const auto& v = shares[route];
-        summary["routes"][route] = {{"median_ate_percent", median(v)},
-                                    {"max_ate_percent", *std::max_element(v.begin(), v.end())}};
+        summary["routes"][route] = {
+            {"median_ate_percent", median(v)},
+            {"max_ate_percent", *std::max_element(v.begin(), v.end())},
+            {"max_scale_error_percent",
+             *std::max_element(scale_errors[route].begin(), scale_errors[route].end())}};
     }
     summary["median_ate_percent"] = median(all);
     summary["max_ate_percent"] = *std::max_element(all.begin(), all.end());
