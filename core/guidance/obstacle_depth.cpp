@@ -20,10 +20,8 @@ bool mutual_best(const feature::Features& a, const feature::Features& b, std::si
         return false;
     const int d_ij = feature::hamming(a.descriptors[i], b.descriptors[j]);
     for (std::size_t k = 0; k < a.size(); ++k) {
-        if (k == i || feature::hamming(a.descriptors[k], b.descriptors[j]) > d_ij)
-            continue;
-        if (std::abs(line.dot(a.undistorted[k].homogeneous())) / norm <= o.max_epipolar_px &&
-            feature::hamming(a.descriptors[k], b.descriptors[j]) < d_ij)
+        if (k != i && feature::hamming(a.descriptors[k], b.descriptors[j]) < d_ij &&
+            std::abs(line.dot(a.undistorted[k].homogeneous())) / norm <= o.max_epipolar_px)
             return false;
     }
     return true;

@@ -25,6 +25,9 @@ std::vector<TrackedObstacle> ObstacleTracks::update(double t,
     // Greedy nearest-first association, each track continued at most once per run.
     std::vector<int> track_of(placements.size(), -1);
     std::vector<bool> taken(tracks_.size(), false);
+    std::vector<Eigen::Vector2d> where;  // each track's position, computed once
+    for (const Track& k : tracks_)
+        where.push_back(k.position());
     while (true) {
         double best = options_.gate_m;
         int bi = -1, bk = -1;
@@ -32,8 +35,8 @@ std::vector<TrackedObstacle> ObstacleTracks::update(double t,
             if (track_of[i] >= 0)
                 continue;
             for (std::size_t k = 0; k < tracks_.size(); ++k) {
-                const double d = taken[k] ? std::numeric_limits<double>::infinity()
-                                          : (tracks_[k].position() - placements[i]).norm();
+                const double d =
+                    taken[k] ? std::numeric_limits<double>::infinity() : (where[k] - placements[i]).norm();
                 if (d < best) {
                     best = d;
                     bi = static_cast<int>(i);

@@ -8,9 +8,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -164,41 +162,18 @@ void run(const EvalRoutesArgs& a) {
     std::cout << summary.dump() << std::endl;
 }
 
-template <typename T>
-std::vector<T> parse_list(const std::string& text, const char* what) {
-    std::vector<T> out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        if constexpr (std::is_same_v<T, std::string>) {
-            out.push_back(item);
-        } else {
-            try {
-                std::size_t used = 0;
-                out.push_back(static_cast<T>(std::stoull(item, &used)));
-                if (used != item.size())
-                    throw std::invalid_argument(item);
-            } catch (const std::exception&) {
-                throw Error(std::string("--") + what + ": \"" + item + "\" is not a number");
-            }
-        }
-    }
-    if (out.empty())
-        throw Error(std::string("--") + what + " is empty");
-    return out;
-}
-
 }  // namespace
 
 void add_eval_routes(CLI::App* eval) {
     auto a = std::make_shared<EvalRoutesArgs>();
-    auto routes = std::make_shared<std::string>("straight,L,U,square,zigzag");
-    auto seeds = std::make_shared<std::string>("1,2,3");
     CLI::App* cmd = eval->add_subcommand(
         "routes",
         "record synthetic routes over several seeds: ATE per run and its median and worst (JSON lines)");
-    cmd->add_option("--routes", *routes, "comma-separated: straight,L,U,square,zigzag");
-    cmd->add_option("--seeds", *seeds, "comma-separated scene seeds");
+    // CLI11 splits the lists and checks each route name (its message names a wrong one).
+    cmd->add_option("--routes", a->routes, "comma-separated: straight,L,U,square,zigzag")
+        ->delimiter(',')
+        ->check(CLI::IsMember(sim::route_names()));
+    cmd->add_option("--seeds", a->seeds, "comma-separated scene seeds")->delimiter(',');
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
     cmd->add_option("--traj-dir", a->traj_dir,
@@ -208,16 +183,7 @@ void add_eval_routes(CLI::App* eval) {
                   "mapping and loop closing in their threads (default: sequential)");
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
-    cmd->callback([a, routes, seeds] {
-        a->routes = parse_list<std::string>(*routes, "routes");
-        for (const std::string& r : a->routes) {
-            const auto& names = sim::route_names();
-            if (std::find(names.begin(), names.end(), r) == names.end())
-                throw Error("--routes: unknown route \"" + r + "\" (straight, L, U, square, zigzag)");
-        }
-        a->seeds = parse_list<std::uint64_t>(*seeds, "seeds");
-        run(*a);
-    });
+    cmd->callback([a] { run(*a); });
 }
 
 }  // namespace blindnav::cli
