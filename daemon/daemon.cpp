@@ -378,7 +378,7 @@ void Daemon::start_mode(const std::string& mode) {
     }
     try {
         if (mode == "verify")
-            session_ = make_verify_session(camera_, store_, map);
+            session_ = make_verify_session(camera_, store_, map, config_.guidance);
         else
             session_ = make_navigate_session(camera_, store_, map, config_.guidance, state_.reverse,
                                              detector_ != nullptr);

@@ -124,11 +124,14 @@ class RecordSession final : public ModeSession {
 
 class VerifySession final : public ModeSession {
   public:
-    VerifySession(std::unique_ptr<session::LoadedMap> map, std::string name)
+    VerifySession(std::unique_ptr<session::LoadedMap> map, std::string name, double eye_height_m)
         : map_(std::move(map)),
           name_(std::move(name)),
           localizer_(map_->settings, *map_->file.map, map_->vocabulary),
-          tally_(*map_->file.map) {}
+          tally_(*map_->file.map) {
+        for (std::string& problem : session::geometry_problems(*map_->file.map, eye_height_m, map_->scale))
+            tally_.add_map_problem(std::move(problem));
+    }
 
     const char* mode() const override { return "verify"; }
 
@@ -274,8 +277,9 @@ std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& c
 }
 
 std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,
-                                                 const std::string& name) {
-    return std::make_unique<VerifySession>(session::load_map(store.path_of(name), camera), name);
+                                                 const std::string& name, const GuidanceConfig& guidance) {
+    return std::make_unique<VerifySession>(session::load_map(store.path_of(name), camera), name,
+                                           guidance.eye_height_m);
 }
 
 std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera,

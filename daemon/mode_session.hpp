@@ -52,8 +52,9 @@ class ModeSession {
 std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& camera, MapStore& store,
                                                  std::string name, const GuidanceConfig& guidance);
 // Verify and navigate: localize in a stored map (throws blindnav::Error for a bad map).
+// Verify also judges the map's floor and scale with the configured eye height.
 std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,
-                                                 const std::string& name);
+                                                 const std::string& name, const GuidanceConfig& guidance);
 std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings& camera,
                                                    const MapStore& store, const std::string& name,
                                                    const GuidanceConfig& guidance, bool reverse,

@@ -6,19 +6,13 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/data/map.hpp"
+#include "core/guidance/floor_fit.hpp"
 
 namespace blindnav::guidance {
-
-struct Plane {
-    Eigen::Vector3d normal = Eigen::Vector3d::UnitY();  // unit, pointing up (towards the cameras)
-    double offset = 0;                                  // plane: normal . x + offset = 0
-    double signed_distance(const Eigen::Vector3d& x) const { return normal.dot(x) + offset; }
-};
 
 class GroundFrame {
   public:
@@ -41,17 +35,8 @@ class GroundFrame {
     double scale_ = 1.0;
 };
 
-struct FloorFit {
-    Plane plane;
-    int inliers = 0;
-    int candidates = 0;
-    double camera_height_units = 0;  // median height of the keyframe centres above the floor
-};
-
-// RANSAC plane through the map points below the camera path whose normal is near the cameras'
-// mean "up"; nothing when no such plane has enough support (a map without a visible floor).
-std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason = nullptr);
-
+// The route's ground frame on `floor` (its normal is up), origin under the first keyframe.
+GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit);
 // The route's ground frame: floor from fit_floor, scale from the eye height (automatic scale, the
 // issue's way 1), origin at the first keyframe's foot point.
 std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,

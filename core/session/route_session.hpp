@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/camera/camera_settings.hpp"
 #include "core/guidance/ground_frame.hpp"
@@ -32,7 +33,20 @@ struct RouteGeometry {
     guidance::GroundFrame frame;  // map -> ground plane, metres
     guidance::Route route;        // in recording order, or reversed
     std::string scale_source;     // where the metric scale came from, in words
+    guidance::FloorFit floor;     // what "up" and the automatic scale rest on
 };
+
+// How far the map's scale drifts along the route (the camera height over the floor, keyframe by
+// keyframe: floor.height_spread) before verify calls the map unfit: distances said along the route
+// would be off by as much.
+inline constexpr double kMaxScaleSpread = 0.04;
+
+// What verify says of a map before any walk, in sentences for the helper: no floor found (guidance
+// could not level or scale it), or a scale that drifts beyond kMaxScaleSpread. Empty when neither.
+// `geometry`, when given, receives the route geometry if the floor was found.
+std::vector<std::string> geometry_problems(const data::Map& map, double eye_height_m,
+                                           const std::optional<guidance::StoredScale>& stored,
+                                           std::optional<RouteGeometry>* geometry = nullptr);
 
 // The floor and the route of a loaded map, scaled by `stored` when the map has a scale of its own,
 // else from the user's eye height. Throws blindnav::Error when the floor cannot be found or the eye

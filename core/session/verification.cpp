@@ -78,15 +78,18 @@ Verdict VerificationTally::verdict() const {
     if (longest_gap_s() > 2.0)
         v.problems.push_back("the position was unsure for " + std::to_string(longest_gap_s()) +
                              " s in one stretch");
+    const bool walk_ok = v.problems.empty();
+    v.problems.insert(v.problems.end(), map_problems_.begin(), map_problems_.end());
     v.usable = v.problems.empty();
     if (v.usable) {
         v.summary = "the map is usable: localized on " + percent(share) + " of frames along " +
                     percent(coverage) + " of the route.";
     } else {
         v.summary = "the map is not good enough: " + v.problems.front() + ".";
-        v.advice = first_fix_ < 0
-                       ? "check that the walk is on this map's route; if it is, record the route again"
-                       : "record the route again (steady walk, good light, textured surroundings)";
+        v.advice =
+            walk_ok ? "record the route again, walking steadily through the turns with the floor in view"
+            : first_fix_ < 0 ? "check that the walk is on this map's route; if it is, record the route again"
+                             : "record the route again (steady walk, good light, textured surroundings)";
     }
     return v;
 }

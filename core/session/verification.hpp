@@ -25,6 +25,8 @@ class VerificationTally {
     explicit VerificationTally(const data::Map& map);
 
     void add(const slam::LocalizationResult& r, double t);
+    // A fault of the map itself, found before the walk (its scale, say): part of the verdict.
+    void add_map_problem(std::string problem) { map_problems_.push_back(std::move(problem)); }
     // May be asked at any time; the walk so far.
     Verdict verdict() const;
 
@@ -40,6 +42,7 @@ class VerificationTally {
   private:
     std::vector<Eigen::Vector3d> centres_;  // route keyframes in order
     std::vector<bool> covered_;
+    std::vector<std::string> map_problems_;
     std::size_t frames_ = 0, localized_ = 0, low_ = 0, lost_ = 0, relocalizations_ = 0;
     double first_t_ = -1, last_t_ = -1, first_fix_ = -1, longest_gap_ = 0, gap_start_ = -1;
 };

@@ -72,6 +72,10 @@ TEST_F(CliRecordVerify, VerifyLocalizesTheNavigateWalkAndCallsTheMapUsable) {
     EXPECT_GE(j.at("route_coverage").get<double>(), 0.9);
     EXPECT_TRUE(j.at("usable").get<bool>());
     EXPECT_NE(r.out.find("the map is usable"), std::string::npos) << r.out;
+    // The floor and the scale's drift along the route are part of the verdict, and said.
+    EXPECT_NE(r.out.find("floor found under"), std::string::npos) << r.out;
+    EXPECT_GT(j.at("scale_spread").get<double>(), 0.0);
+    EXPECT_LT(j.at("scale_spread").get<double>(), 0.04);
 }
 
 TEST_F(CliRecordVerify, ACorruptMapIsRefusedWithAClearError) {

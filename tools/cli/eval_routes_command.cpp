@@ -16,6 +16,7 @@
 
 #include "core/common/error.hpp"
 #include "core/eval/trajectory_error.hpp"
+#include "core/guidance/floor_fit.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
@@ -42,7 +43,8 @@ struct RunResult {
     std::size_t frames = 0, tracked = 0, keyframes = 0;
     int first_ok = -1, loops = 0;
     double length_m = 0, ate_m = 0, seconds = 0;
-    double true_scale = 0;  // metres per map unit, from the alignment with the truth
+    double true_scale = 0;     // metres per map unit, from the alignment with the truth
+    double scale_spread = -1;  // the floor's local heights: how far the map's scale drifts, share
     double eye_height_scale =
         0;  // the same from the floor and the eye height, as navigate finds it (0: none)
 };
@@ -105,6 +107,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     } catch (const Error& e) {
         std::cerr << route << " seed " << seed << ": no automatic scale: " << e.what() << "\n";
     }
+    if (const auto floor = guidance::fit_floor(recorder.map()); floor && floor->height_spread > 0)
+        r.scale_spread = floor->height_spread;
     return r;
 }
 
@@ -122,6 +126,8 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
         {"scale_error_percent",
          r.true_scale > 0 && r.eye_height_scale > 0 ? 100 * (r.eye_height_scale / r.true_scale - 1) : 100.0},
+        {"scale_spread_percent",
+         r.scale_spread < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * r.scale_spread)},
         {"seconds", r.seconds}};
 }
 
@@ -133,6 +139,8 @@ double median(std::vector<double> v) {
 
 void run(const EvalRoutesArgs& a) {
     const std::string photos = find_photos(a.textures, a.no_photos);
+    // Said aloud: the figures differ between the two, and a run without photos must not pass for one with.
+    std::cerr << "textures: " << (photos.empty() ? "procedural only" : "photos from " + photos) << "\n";
     std::map<std::string, std::vector<double>> shares;        // route -> ATE % per seed
     std::map<std::string, std::vector<double>> scale_errors;  // route -> |automatic scale error| %
     std::vector<double> all;
@@ -148,7 +156,10 @@ void run(const EvalRoutesArgs& a) {
             all.push_back(share);
         }
     }
-    nlohmann::ordered_json summary{{"type", "summary"}, {"seeds", a.seeds}, {"threaded", a.threaded}};
+    nlohmann::ordered_json summary{{"type", "summary"},
+                                   {"seeds", a.seeds},
+                                   {"threaded", a.threaded},
+                                   {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
         const auto& v = shares[route];
         summary["routes"][route] = {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +27,7 @@ namespace {
 struct VerifyArgs {
     std::string camera, map, images, traj_out;
     double fps = 0;
+    double eye_height = 1.6;
 };
 
 void run(const VerifyArgs& a) {
@@ -39,6 +41,16 @@ void run(const VerifyArgs& a) {
               << map.point_count() << " points, loaded in " << loaded->load_seconds << " s\n";
 
     session::VerificationTally tally(map);
+    // The map's own faults first: without its floor, or with a drifting scale, no walk makes it usable.
+    std::optional<session::RouteGeometry> geometry;
+    for (std::string& problem : session::geometry_problems(map, a.eye_height, loaded->scale, &geometry))
+        tally.add_map_problem(std::move(problem));
+    if (geometry) {
+        std::cerr << "verify: floor found under " << geometry->floor.local_heights << " of "
+                  << geometry->floor.keyframes << " keyframes; scale " << geometry->frame.metres_per_unit()
+                  << " m per map unit (" << geometry->scale_source << "), drifting by about "
+                  << 100 * geometry->floor.height_spread << " % along the route\n";
+    }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
     Progress progress("verify");
     const auto start = std::chrono::steady_clock::now();
@@ -100,6 +112,7 @@ void run(const VerifyArgs& a) {
     j["route_coverage"] = tally.route_coverage();
     j["fps"] = seconds > 0 ? tally.frames() / seconds : 0;
     j["median_ms"] = ms.empty() ? 0 : ms[ms.size() / 2];
+    j["scale_spread"] = geometry ? nlohmann::json(geometry->floor.height_spread) : nlohmann::json(nullptr);
     j["usable"] = verdict.usable;
     std::cout << j.dump() << std::endl;
 }
@@ -114,6 +127,8 @@ void add_verify_command(CLI::App& app) {
     cmd->add_option("--images", a->images, "image sequence (TUM, KITTI, EuRoC, folder or video)")->required();
     cmd->add_option("--traj-out", a->traj_out, "localized frames, TUM form (camera-to-world, map frame)");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
+    cmd->add_option("--eye-height", a->eye_height, "camera height above the floor, metres (scales the map)")
+        ->check(CLI::Range(0.5, 2.5));
     cmd->callback([a] { run(*a); });
 }
 

@@ -1,0 +1,207 @@
+// The floor fit on maps with exact geometry: a corridor whose walls hold far more points than its
+// floor (as in the SLAM maps of the sim routes), seen through an arbitrary similarity (a monocular
+// map's frame), with and without a scale drift along the route.
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/common/sim3.hpp"
+#include "core/geometry/ground_plane.hpp"
+#include "core/geometry/polyline.hpp"
+#include "core/guidance/floor_fit.hpp"
+#include "core/session/route_session.hpp"
+#include "core/session/verification.hpp"
+
+namespace blindnav {
+namespace {
+
+constexpr double kEyeHeight = 1.6;
+constexpr double kHalfWidth = 1.0;
+
+struct CorridorSpec {
+    std::vector<Eigen::Vector2d> path;
+    int floor_points = 400;
+    int wall_points = 8000;
+    double second_half_scale = 1.0;  // the map's scale after half the route, against the first half
+    double last_quarter_drop = 0;    // metres: the map's last quarter lies this much lower
+};
+
+// World (y up, metres) into the map frame: scale 1/3.7, an arbitrary rotation and offset.
+Sim3 world_to_map() {
+    Sim3 t;
+    t.scale = 1 / 3.7;
+    t.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -1, 0.5).normalized()).toRotationMatrix();
+    t.translation = Eigen::Vector3d(2, -5, 1);
+    return t;
+}
+
+class Corridor {
+  public:
+    explicit Corridor(const CorridorSpec& spec) : spec_(spec), path_(spec.path) {
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<double> along(0, path_.length()), across(-kHalfWidth, kHalfWidth);
+        std::uniform_real_distribution<double> height(0, 2.5);
+        std::normal_distribution<double> noise(0, 0.01);
+        for (double s = 0; s <= path_.length(); s += 0.25) {
+            const Eigen::Vector2d g = path_.point_at(s), d = path_.direction_at(s);
+            const double pitch = -8 * M_PI / 180;
+            const Eigen::Vector3d forward(d.x() * std::cos(pitch), std::sin(pitch), d.y() * std::cos(pitch));
+            Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
+            camera_to_world.linear() = geometry::look_rotation(forward);
+            camera_to_world.translation() = geometry::from_ground(g, kEyeHeight);
+            add_keyframe(s, camera_to_world);
+        }
+        // The first camera sees the floor from 2.7 m on (looking 8 degrees down, 45 degrees field).
+        std::uniform_real_distribution<double> floor_along(2.7, path_.length());
+        for (int i = 0; i < spec.floor_points; ++i) {
+            const double s = floor_along(rng);
+            const Eigen::Vector2d g =
+                path_.point_at(s) + across(rng) * geometry::right_of(path_.direction_at(s));
+            add_point(s, geometry::from_ground(g, noise(rng)));
+        }
+        for (int i = 0; i < spec.wall_points; ++i) {
+            const double s = along(rng), side = (i % 2 == 0 ? 1 : -1) * kHalfWidth + noise(rng);
+            const Eigen::Vector2d g = path_.point_at(s) + side * geometry::right_of(path_.direction_at(s));
+            add_point(s, geometry::from_ground(g, height(rng)));
+        }
+    }
+
+    const data::Map& map() const { return map_; }
+    // Metres per map unit where the route has the first half's scale.
+    static double true_scale() { return 1 / world_to_map().scale; }
+    // The map's "up", which the fit should find.
+    static Eigen::Vector3d true_up() { return world_to_map().rotation * Eigen::Vector3d::UnitY(); }
+
+  private:
+    // A drifting map: past half the route, everything shrinks about the half-way point.
+    Eigen::Vector3d to_map(double s, const Eigen::Vector3d& world) const {
+        Eigen::Vector3d p = world;
+        if (s > 0.75 * path_.length())
+            p.y() -= spec_.last_quarter_drop;
+        if (s > path_.length() / 2) {
+            const Eigen::Vector3d centre = geometry::from_ground(path_.point_at(path_.length() / 2), 0);
+            p = centre + spec_.second_half_scale * (world - centre);
+        }
+        return world_to_map().apply(p);
+    }
+    void add_keyframe(double s, const Eigen::Isometry3d& camera_to_world) {
+        const Sim3 t = world_to_map();
+        Eigen::Isometry3d in_map = Eigen::Isometry3d::Identity();
+        in_map.linear() = t.rotation * camera_to_world.linear();
+        in_map.translation() = to_map(s, camera_to_world.translation());
+        keyframes_.push_back(map_.add_keyframe(frames_, Timestamp::from_seconds(frames_ / 30.0), {},
+                                               in_map.inverse(), 640, 480)
+                                 .id());
+        frames_ += 8;
+    }
+    // Mapped by the keyframe 3 m before it, as a camera looking down the path first sees the floor.
+    void add_point(double s, const Eigen::Vector3d& world) {
+        const auto k = static_cast<std::size_t>(std::max(0.0, s - 3.0) / 0.25);
+        map_.add_point(to_map(s, world), keyframes_[std::min(k, keyframes_.size() - 1)]);
+    }
+
+    CorridorSpec spec_;
+    geometry::Polyline2d path_;
+    data::Map map_;
+    std::vector<data::KeyframeId> keyframes_;
+    std::uint64_t frames_ = 0;
+};
+
+double degrees_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
+}
+
+const std::vector<Eigen::Vector2d> kLPath{{0, 0}, {0, 6}, {-5, 6}};
+const std::vector<Eigen::Vector2d> kStraightPath{{0, 0}, {0, 11}};
+const std::vector<Eigen::Vector2d> kSquarePath{{0, 0}, {0, 4}, {-4, 4}, {-4, 0}, {0, 0}};
+
+TEST(FloorFit, FindsASparseFloorUnderRicherWalls) {
+    // 2 % of the points on the floor: hypotheses drawn from every point would almost never be floor.
+    // The cameras look 8 degrees down, so their own "up" leans forward: on the straight path, only
+    // the path says which way is level.
+    for (const auto& path : {kLPath, kStraightPath}) {
+        const Corridor corridor({.path = path, .floor_points = 160, .wall_points = 8000});
+        std::string why;
+        const auto floor = guidance::fit_floor(corridor.map(), &why);
+        ASSERT_TRUE(floor.has_value()) << why;
+        EXPECT_LT(degrees_between(floor->plane.normal, Corridor::true_up()), 1.0);
+        EXPECT_NEAR(floor->camera_height_units * Corridor::true_scale(), kEyeHeight, 0.01 * kEyeHeight);
+        EXPECT_GE(floor->local_heights, floor->keyframes / 2);
+        EXPECT_LT(floor->height_spread, 0.01);  // no drift: the same height everywhere
+    }
+}
+
+TEST(FloorFit, AScaleDriftShowsInTheSpreadOfTheLocalHeights) {
+    // The second half of the map is 6 % smaller: the local heights are 1.6 m and 1.504 m in the
+    // first half's metres, the median one of them, and the spread about 3 %.
+    const Corridor corridor(
+        {.path = kLPath, .floor_points = 800, .wall_points = 8000, .second_half_scale = 0.94});
+    const auto floor = guidance::fit_floor(corridor.map());
+    ASSERT_TRUE(floor.has_value());
+    const double height_m = floor->camera_height_units * Corridor::true_scale();
+    EXPECT_GE(height_m, 0.94 * kEyeHeight - 0.01);
+    EXPECT_LE(height_m, kEyeHeight + 0.01);
+    EXPECT_NEAR(floor->height_spread, 0.03, 0.01);
+}
+
+TEST(FloorFit, TheFloorAtTheEndOfAnUnclosedLoopDoesNotCountUnderItsStart) {
+    // The walk ends where it began, and the map's last quarter has sunk 15 cm: under the first
+    // keyframes lies the floor mapped at the end as well, 15 cm too low for them.
+    const Corridor corridor(
+        {.path = kSquarePath, .floor_points = 1200, .wall_points = 8000, .last_quarter_drop = 0.15});
+    const auto floor = guidance::fit_floor(corridor.map());
+    ASSERT_TRUE(floor.has_value());
+    EXPECT_NEAR(floor->camera_height_units * Corridor::true_scale(), kEyeHeight, 0.01 * kEyeHeight);
+    EXPECT_LT(floor->height_spread, 0.01);
+    ASSERT_EQ(floor->keyframe_heights.size(), static_cast<std::size_t>(floor->keyframes));
+    for (std::size_t k = 0; k < floor->keyframe_heights.size(); ++k) {
+        if (floor->keyframe_heights[k] > 0) {
+            EXPECT_NEAR(floor->keyframe_heights[k] * Corridor::true_scale(), kEyeHeight, 0.03)
+                << "keyframe " << k;
+        }
+    }
+}
+
+TEST(FloorFit, NoFloorPointsNoFloor) {
+    const Corridor corridor({.path = kLPath, .floor_points = 0, .wall_points = 30});
+    std::string why;
+    EXPECT_FALSE(guidance::fit_floor(corridor.map(), &why).has_value());
+    EXPECT_FALSE(why.empty());
+}
+
+// What verify makes of the floor: nothing to say of a level map, the drift of a drifting one, and
+// no floor at all; either fault makes the verdict "not good enough", whatever the walk.
+TEST(MapGeometryProblems, VerifySaysWhenTheScaleDriftsOrTheFloorIsMissing) {
+    const Corridor level({.path = kLPath, .floor_points = 800, .wall_points = 8000});
+    std::optional<session::RouteGeometry> geometry;
+    EXPECT_TRUE(session::geometry_problems(level.map(), kEyeHeight, std::nullopt, &geometry).empty());
+    ASSERT_TRUE(geometry.has_value());
+    EXPECT_NEAR(geometry->frame.metres_per_unit() / Corridor::true_scale(), 1.0, 0.01);
+
+    const Corridor drifting(
+        {.path = kLPath, .floor_points = 800, .wall_points = 8000, .second_half_scale = 0.88});
+    const auto drift = session::geometry_problems(drifting.map(), kEyeHeight, std::nullopt);
+    ASSERT_EQ(drift.size(), 1u);
+    // Heights of 1.6 and 1.408 m: half their difference is 6.0 % of the higher, 6.8 % of the lower.
+    EXPECT_TRUE(drift[0].find("scale drifts by about 6 %") != std::string::npos ||
+                drift[0].find("scale drifts by about 7 %") != std::string::npos)
+        << drift[0];
+
+    const Corridor bare({.path = kLPath, .floor_points = 0, .wall_points = 30});
+    const auto none = session::geometry_problems(bare.map(), kEyeHeight, std::nullopt);
+    ASSERT_EQ(none.size(), 1u);
+    EXPECT_NE(none[0].find("cannot find the floor"), std::string::npos) << none[0];
+
+    session::VerificationTally tally(drifting.map());
+    tally.add_map_problem(drift[0]);
+    const session::Verdict verdict = tally.verdict();
+    EXPECT_FALSE(verdict.usable);
+    EXPECT_NE(std::find(verdict.problems.begin(), verdict.problems.end(), drift[0]), verdict.problems.end());
+}
+
+}  // namespace
+}  // namespace blindnav
