@@ -82,8 +82,7 @@ std::vector<std::string> geometry_problems(const data::Map& map, double eye_heig
     if (!(spread > kMaxScaleSpread))
         return {};
     return {"the map's scale drifts by about " + std::to_string(static_cast<int>(std::lround(100 * spread))) +
-            " % along the route (the camera's height over the floor changes that much), so distances said "
-            "along it would be off by as much"};
+            " % along the route, so distances would be off by as much"};
 }
 
 }  // namespace blindnav::session
