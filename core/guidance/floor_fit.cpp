@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -65,12 +66,13 @@ double median_height(const Plane& plane, const std::vector<Eigen::Vector3d>& cen
     return quantile(std::move(heights), 0.5);
 }
 
-// The camera height above the floor points around `centre` (within `radius`, measured across `up`):
-// the median of the densest band of heights near `expected`; nothing without enough points in it.
+// The camera height above the floor among `points` within `radius` of `centre` (measured across
+// `up`): the median of the densest band of heights near `expected`; nothing without `min_points` in it.
 std::optional<double> local_height(const Eigen::Vector3d& centre, const std::vector<Eigen::Vector3d>& points,
-                                   const Eigen::Vector3d& up, double expected, const FloorFitOptions& o) {
+                                   const Eigen::Vector3d& up, double expected, double radius, int min_points,
+                                   const FloorFitOptions& o) {
     std::vector<double> depths;
-    const double r2 = std::pow(o.local_radius * expected, 2);
+    const double r2 = radius * radius;
     for (const auto& p : points) {
         const Eigen::Vector3d d = centre - p;
         const double below = d.dot(up);
@@ -79,7 +81,7 @@ std::optional<double> local_height(const Eigen::Vector3d& centre, const std::vec
         if ((d - below * up).squaredNorm() < r2)
             depths.push_back(below);
     }
-    if (depths.size() < static_cast<std::size_t>(o.min_local_points))
+    if (depths.size() < static_cast<std::size_t>(min_points))
         return std::nullopt;
     std::sort(depths.begin(), depths.end());
     const double window = o.local_window * expected;
@@ -92,7 +94,7 @@ std::optional<double> local_height(const Eigen::Vector3d& centre, const std::vec
             best_first = first;
         }
     }
-    if (best_count < static_cast<std::size_t>(o.min_local_points))
+    if (best_count < static_cast<std::size_t>(min_points))
         return std::nullopt;
     return depths[best_first + best_count / 2];
 }
@@ -210,23 +212,41 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
     if (!(best.camera_height_units > 0))
         return fail("the fitted floor is not below the cameras");
 
-    // The height under each keyframe, against the floor around it.
-    std::vector<double> heights;
+    // Two measures of the camera height per keyframe, with opposite faults. Under it: the floor
+    // around the keyframe, mapped seconds before it got there, so a drift of the scale in between
+    // shows as a lag. Ahead of it: the floor points it sees itself, mapped in its own scale but
+    // metres away, so a small error in "up" tilts them. The route's height is the median of both;
+    // the spread of the drift is taken from the first, which stays smooth along the route.
+    const double h0 = best.camera_height_units;
+    std::vector<double> heights, both;
     for (std::size_t k = 0; k < centres.size(); ++k) {
-        std::vector<Eigen::Vector3d> nearby;  // in time: see local_time_window
+        std::vector<Eigen::Vector3d> under;  // of the same pass: see local_time_window
         for (std::size_t i = 0; i < candidates.size(); ++i) {
             if (std::abs(seen_at[i] - stamps[k]) <= o.local_time_window)
-                nearby.push_back(candidates[i]);
+                under.push_back(candidates[i]);
         }
-        const auto h = local_height(centres[k], nearby, best.plane.normal, best.camera_height_units, o);
+        const auto h = local_height(centres[k], under, best.plane.normal, h0, o.local_radius * h0,
+                                    o.min_local_points, o);
         best.keyframe_heights.push_back(h.value_or(0.0));
-        if (h)
+        if (h) {
             heights.push_back(*h);
+            both.push_back(*h);
+        }
+        std::vector<Eigen::Vector3d> ahead;
+        for (data::PointId id : map.keyframe(order[k])->points()) {
+            if (const data::MapPoint* p = map.point(id))
+                ahead.push_back(p->position());
+        }
+        if (const auto a = local_height(centres[k], ahead, best.plane.normal, h0,
+                                        std::numeric_limits<double>::infinity(), o.min_ahead_points, o)) {
+            both.push_back(*a);
+            ++best.ahead_heights;
+        }
     }
     best.local_heights = static_cast<int>(heights.size());
     if (best.local_heights >= 3 && best.local_heights >= o.min_local_share * best.keyframes) {
         const double median = quantile(heights, 0.5);
-        best.camera_height_units = median;
+        best.camera_height_units = quantile(both, 0.5);
         // The spread of the drift, not of the head's bob: heights smoothed over a few keyframes
         // (about a second and a half, three steps) first.
         const std::size_t count = heights.size(), width = std::min<std::size_t>(o.spread_window, count);

@@ -29,10 +29,12 @@ struct FloorFit {
     Plane plane;         // the best single plane (its normal is the map's "up")
     int inliers = 0;     // map points on it
     int candidates = 0;  // map points below the camera path
-    // The camera height above the floor, map units: the median of the local heights when enough
-    // keyframes have floor points around them, else the keyframes' median height above `plane`.
+    // The camera height above the floor, map units: the median of the keyframes' heights over the
+    // floor around them and over the floor they see, when enough keyframes have floor points around
+    // them; else the keyframes' median height above `plane`.
     double camera_height_units = 0;
-    int local_heights = 0;  // keyframes with a local floor height
+    int local_heights = 0;  // keyframes with a height over the floor around them
+    int ahead_heights = 0;  // keyframes with a height over the floor they see
     // Per keyframe of the route, in recording order: its height over the floor around it, map
     // units; 0 where it had too few floor points around it.
     std::vector<double> keyframe_heights;
@@ -53,6 +55,7 @@ struct FloorFitOptions {
     double local_time_window = 8;
     double local_window = 0.05;    // densest height band under a keyframe, share of the height
     int min_local_points = 8;      // in that band
+    int min_ahead_points = 20;     // in that band, among the points a keyframe sees
     double min_local_share = 0.2;  // keyframes with a local height, to use their median
     int spread_window = 5;         // local heights (keyframes in a row) smoothed for the spread
 };

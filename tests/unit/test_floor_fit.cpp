@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/sim3.hpp"
+#include "core/feature/features.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/geometry/polyline.hpp"
 #include "core/guidance/floor_fit.hpp"
@@ -26,8 +27,9 @@ struct CorridorSpec {
     std::vector<Eigen::Vector2d> path;
     int floor_points = 400;
     int wall_points = 8000;
-    double second_half_scale = 1.0;  // the map's scale after half the route, against the first half
-    double last_quarter_drop = 0;    // metres: the map's last quarter lies this much lower
+    double second_half_scale = 1.0;    // the map's scale after half the route, against the first half
+    double last_quarter_drop = 0;      // metres: the map's last quarter lies this much lower
+    bool keyframes_see_ahead = false;  // link the points 2.7-6 m ahead to each keyframe
 };
 
 // World (y up, metres) into the map frame: scale 1/3.7, an arbitrary rotation and offset.
@@ -46,6 +48,23 @@ class Corridor {
         std::uniform_real_distribution<double> along(0, path_.length()), across(-kHalfWidth, kHalfWidth);
         std::uniform_real_distribution<double> height(0, 2.5);
         std::normal_distribution<double> noise(0, 0.01);
+        std::vector<std::pair<double, Eigen::Vector3d>> points;  // arc length, world position
+        // The first camera sees the floor from 2.7 m on (looking 8 degrees down, 45 degrees field).
+        std::uniform_real_distribution<double> floor_along(2.7, path_.length());
+        for (int i = 0; i < spec.floor_points; ++i) {
+            const double s = floor_along(rng);
+            const Eigen::Vector2d g =
+                path_.point_at(s) + across(rng) * geometry::right_of(path_.direction_at(s));
+            points.emplace_back(s, geometry::from_ground(g, noise(rng)));
+        }
+        for (int i = 0; i < spec.wall_points; ++i) {
+            const double s = along(rng), side = (i % 2 == 0 ? 1 : -1) * kHalfWidth + noise(rng);
+            const Eigen::Vector2d g = path_.point_at(s) + side * geometry::right_of(path_.direction_at(s));
+            points.emplace_back(s, geometry::from_ground(g, height(rng)));
+        }
+        // Keyframes every 0.25 m; each sees the points 2.7-6 m ahead of it along the path.
+        std::vector<std::vector<std::pair<std::size_t, std::size_t>>> sightings(
+            points.size());  // keyframe, feature
         for (double s = 0; s <= path_.length(); s += 0.25) {
             const Eigen::Vector2d g = path_.point_at(s), d = path_.direction_at(s);
             const double pitch = -8 * M_PI / 180;
@@ -53,20 +72,23 @@ class Corridor {
             Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
             camera_to_world.linear() = geometry::look_rotation(forward);
             camera_to_world.translation() = geometry::from_ground(g, kEyeHeight);
-            add_keyframe(s, camera_to_world);
+            feature::Features features;
+            for (std::size_t i = 0; i < points.size(); ++i) {
+                if (points[i].first > s + 2.7 && points[i].first < s + 6.0) {
+                    sightings[i].emplace_back(keyframes_.size(), features.size());
+                    features.keypoints.emplace_back();
+                    features.undistorted.emplace_back(Eigen::Vector2d::Zero());
+                    features.descriptors.emplace_back();
+                }
+            }
+            add_keyframe(s, camera_to_world, std::move(features));
         }
-        // The first camera sees the floor from 2.7 m on (looking 8 degrees down, 45 degrees field).
-        std::uniform_real_distribution<double> floor_along(2.7, path_.length());
-        for (int i = 0; i < spec.floor_points; ++i) {
-            const double s = floor_along(rng);
-            const Eigen::Vector2d g =
-                path_.point_at(s) + across(rng) * geometry::right_of(path_.direction_at(s));
-            add_point(s, geometry::from_ground(g, noise(rng)));
-        }
-        for (int i = 0; i < spec.wall_points; ++i) {
-            const double s = along(rng), side = (i % 2 == 0 ? 1 : -1) * kHalfWidth + noise(rng);
-            const Eigen::Vector2d g = path_.point_at(s) + side * geometry::right_of(path_.direction_at(s));
-            add_point(s, geometry::from_ground(g, height(rng)));
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const data::PointId id = add_point(points[i].first, points[i].second);
+            if (spec.keyframes_see_ahead) {
+                for (const auto& [k, feature] : sightings[i])
+                    map_.associate(keyframes_[k], feature, id);
+            }
         }
     }
 
@@ -88,20 +110,20 @@ class Corridor {
         }
         return world_to_map().apply(p);
     }
-    void add_keyframe(double s, const Eigen::Isometry3d& camera_to_world) {
+    void add_keyframe(double s, const Eigen::Isometry3d& camera_to_world, feature::Features features) {
         const Sim3 t = world_to_map();
         Eigen::Isometry3d in_map = Eigen::Isometry3d::Identity();
         in_map.linear() = t.rotation * camera_to_world.linear();
         in_map.translation() = to_map(s, camera_to_world.translation());
-        keyframes_.push_back(map_.add_keyframe(frames_, Timestamp::from_seconds(frames_ / 30.0), {},
-                                               in_map.inverse(), 640, 480)
+        keyframes_.push_back(map_.add_keyframe(frames_, Timestamp::from_seconds(frames_ / 30.0),
+                                               std::move(features), in_map.inverse(), 640, 480)
                                  .id());
         frames_ += 8;
     }
     // Mapped by the keyframe 3 m before it, as a camera looking down the path first sees the floor.
-    void add_point(double s, const Eigen::Vector3d& world) {
+    data::PointId add_point(double s, const Eigen::Vector3d& world) {
         const auto k = static_cast<std::size_t>(std::max(0.0, s - 3.0) / 0.25);
-        map_.add_point(to_map(s, world), keyframes_[std::min(k, keyframes_.size() - 1)]);
+        return map_.add_point(to_map(s, world), keyframes_[std::min(k, keyframes_.size() - 1)]).id();
     }
 
     CorridorSpec spec_;
@@ -164,6 +186,15 @@ TEST(FloorFit, TheFloorAtTheEndOfAnUnclosedLoopDoesNotCountUnderItsStart) {
                 << "keyframe " << k;
         }
     }
+}
+
+TEST(FloorFit, TheFloorAKeyframeSeesAheadMeasuresItsHeightToo) {
+    const Corridor corridor(
+        {.path = kLPath, .floor_points = 800, .wall_points = 6000, .keyframes_see_ahead = true});
+    const auto floor = guidance::fit_floor(corridor.map());
+    ASSERT_TRUE(floor.has_value());
+    EXPECT_GE(floor->ahead_heights, floor->keyframes / 2);
+    EXPECT_NEAR(floor->camera_height_units * Corridor::true_scale(), kEyeHeight, 0.01 * kEyeHeight);
 }
 
 TEST(FloorFit, NoFloorPointsNoFloor) {
