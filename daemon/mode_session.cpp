@@ -76,6 +76,8 @@ class RecordSession final : public ModeSession {
                 const auto geometry =
                     session::route_geometry(recorder_.map(), guidance_.eye_height_m, false, name_);
                 length = ", " + metres_text(geometry.route.length());
+                if (geometry.floor.height_spread > session::kMaxScaleSpread)
+                    length += ", but its scale drifts: verify it before use";
             } catch (const Error&) {
                 length = ", but its floor was not found: verify it before use";
             }

@@ -108,11 +108,16 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         // The automatic metric scale (eye height over the fitted floor) against the truth's: issue
         // 7's bar is 2 %.
         EXPECT_LT(std::abs(j.at("scale_error_percent").get<double>()), 2.0);
+        // ... and against the truth's scale stretch by stretch, and the drift along a straight walk.
+        EXPECT_LT(std::abs(j.at("local_scale_error_percent").get<double>()), 2.0);
+        EXPECT_GT(j.at("scale_spread_percent").get<double>(), 0.0);
+        EXPECT_LT(j.at("scale_spread_percent").get<double>(), 2.0);
         shares.push_back(j.at("ate_percent").get<double>());
     }
     EXPECT_EQ(runs[0].at("seed"), 4);
     EXPECT_EQ(runs[1].at("seed"), 5);
     ASSERT_TRUE(summary.contains("routes")) << r.out;
+    EXPECT_EQ(summary.at("textures"), "procedural");
     EXPECT_NEAR(summary.at("routes").at("straight").at("max_ate_percent").get<double>(),
                 std::max(shares[0], shares[1]), 1e-12);
     EXPECT_NEAR(summary.at("median_ate_percent").get<double>(), 0.5 * (shares[0] + shares[1]), 1e-12);

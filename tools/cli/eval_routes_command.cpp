@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/eval/alignment.hpp"
 #include "core/eval/trajectory_error.hpp"
 #include "core/guidance/floor_fit.hpp"
 #include "core/io/trajectory_io.hpp"
@@ -43,11 +44,39 @@ struct RunResult {
     std::size_t frames = 0, tracked = 0, keyframes = 0;
     int first_ok = -1, loops = 0;
     double length_m = 0, ate_m = 0, seconds = 0;
-    double true_scale = 0;     // metres per map unit, from the alignment with the truth
+    double true_scale = 0;  // metres per map unit, from the alignment with the truth
+    // The median of the scales of 3 s stretches, each aligned alone: where the map bends, the
+    // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
+    double true_local_scale = 0;
     double scale_spread = -1;  // the floor's local heights: how far the map's scale drifts, share
     double eye_height_scale =
         0;  // the same from the floor and the eye height, as navigate finds it (0: none)
 };
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0
+                     : (v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+double median_local_scale(const io::Trajectory& truth, const io::Trajectory& estimate,
+                          const std::vector<eval::Association>& pairs) {
+    constexpr double kHalfWindow = 1.5;  // seconds
+    std::vector<double> scales;
+    for (std::size_t centre = 0; centre < pairs.size(); centre += 15) {
+        const double t0 = estimate[pairs[centre].est].t;
+        std::vector<Eigen::Vector3d> from, to;
+        for (const auto& p : pairs) {
+            if (std::abs(estimate[p.est].t - t0) <= kHalfWindow) {
+                from.push_back(estimate[p.est].camera_to_world.translation());
+                to.push_back(truth[p.gt].camera_to_world.translation());
+            }
+        }
+        if (from.size() >= 20)
+            scales.push_back(eval::align_points(from, to, eval::AlignMode::sim3).scale);
+    }
+    return median(scales);
+}
 
 RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
                      const EvalRoutesArgs& a) {
@@ -97,6 +126,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         const eval::AteResult ate = eval::absolute_trajectory_error(truth, estimate, {});
         r.ate_m = ate.stats.rmse;
         r.true_scale = ate.alignment.scale;
+        r.true_local_scale = median_local_scale(truth, estimate, ate.pairs);
     } else {
         r.ate_m = -1;  // nothing to align: reported, and counted as a failure
     }
@@ -126,15 +156,12 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
         {"scale_error_percent",
          r.true_scale > 0 && r.eye_height_scale > 0 ? 100 * (r.eye_height_scale / r.true_scale - 1) : 100.0},
+        {"local_scale_error_percent", r.true_local_scale > 0 && r.eye_height_scale > 0
+                                          ? 100 * (r.eye_height_scale / r.true_local_scale - 1)
+                                          : 100.0},
         {"scale_spread_percent",
          r.scale_spread < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * r.scale_spread)},
         {"seconds", r.seconds}};
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0
-                     : (v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
 void run(const EvalRoutesArgs& a) {
@@ -143,6 +170,7 @@ void run(const EvalRoutesArgs& a) {
     std::cerr << "textures: " << (photos.empty() ? "procedural only" : "photos from " + photos) << "\n";
     std::map<std::string, std::vector<double>> shares;        // route -> ATE % per seed
     std::map<std::string, std::vector<double>> scale_errors;  // route -> |automatic scale error| %
+    std::map<std::string, std::vector<double>> local_scale_errors;
     std::vector<double> all;
     for (const std::string& route : a.routes) {
         for (const std::uint64_t seed : a.seeds) {
@@ -153,6 +181,7 @@ void run(const EvalRoutesArgs& a) {
             const double share = r.ate_m < 0 ? 100.0 : 100 * r.ate_m / r.length_m;
             shares[route].push_back(share);
             scale_errors[route].push_back(std::abs(j["scale_error_percent"].get<double>()));
+            local_scale_errors[route].push_back(std::abs(j["local_scale_error_percent"].get<double>()));
             all.push_back(share);
         }
     }
@@ -166,7 +195,9 @@ void run(const EvalRoutesArgs& a) {
             {"median_ate_percent", median(v)},
             {"max_ate_percent", *std::max_element(v.begin(), v.end())},
             {"max_scale_error_percent",
-             *std::max_element(scale_errors[route].begin(), scale_errors[route].end())}};
+             *std::max_element(scale_errors[route].begin(), scale_errors[route].end())},
+            {"max_local_scale_error_percent",
+             *std::max_element(local_scale_errors[route].begin(), local_scale_errors[route].end())}};
     }
     summary["median_ate_percent"] = median(all);
     summary["max_ate_percent"] = *std::max_element(all.begin(), all.end());
