@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -44,6 +45,28 @@ Eigen::Vector3d up_from_path(const std::vector<Eigen::Vector3d>& centres, const 
             return n;
     }
     return (cameras_up - cameras_up.dot(travel) * travel).normalized();
+}
+
+// The share of the walk a keyframe stands for: half the time to each neighbour. Keyframes come
+// thicker in turns, where the scale drifts; counted by time, the median is the walk's, not the turns'.
+double time_share(const std::vector<double>& stamps, std::size_t k) {
+    const double before = k > 0 ? stamps[k] - stamps[k - 1] : 0;
+    const double after = k + 1 < stamps.size() ? stamps[k + 1] - stamps[k] : 0;
+    return std::max(1e-3, 0.5 * (before + after));
+}
+
+double weighted_median(std::vector<std::pair<double, double>> values) {
+    std::sort(values.begin(), values.end());
+    double total = 0;
+    for (const auto& v : values)
+        total += v.second;
+    double sum = 0;
+    for (const auto& [value, weight] : values) {
+        sum += weight;
+        if (sum >= 0.5 * total)
+            return value;
+    }
+    return values.empty() ? 0 : values.back().first;
 }
 
 // When a point was first mapped: the earliest keyframe that has it (its first one may be culled).
@@ -215,10 +238,11 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
     // Two measures of the camera height per keyframe, with opposite faults. Under it: the floor
     // around the keyframe, mapped seconds before it got there, so a drift of the scale in between
     // shows as a lag. Ahead of it: the floor points it sees itself, mapped in its own scale but
-    // metres away, so a small error in "up" tilts them. The route's height is the median of both;
+    // metres away, so a small error in "up" tilts them. The route's height is the median of both, by time;
     // the spread of the drift is taken from the first, which stays smooth along the route.
     const double h0 = best.camera_height_units;
-    std::vector<double> heights, both;
+    std::vector<double> heights;
+    std::vector<std::pair<double, double>> both;  // height, the walk's time it stands for
     for (std::size_t k = 0; k < centres.size(); ++k) {
         std::vector<Eigen::Vector3d> under;  // of the same pass: see local_time_window
         for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -230,7 +254,7 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
         best.keyframe_heights.push_back(h.value_or(0.0));
         if (h) {
             heights.push_back(*h);
-            both.push_back(*h);
+            both.emplace_back(*h, time_share(stamps, k));
         }
         std::vector<Eigen::Vector3d> ahead;
         for (data::PointId id : map.keyframe(order[k])->points()) {
@@ -239,14 +263,14 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
         }
         if (const auto a = local_height(centres[k], ahead, best.plane.normal, h0,
                                         std::numeric_limits<double>::infinity(), o.min_ahead_points, o)) {
-            both.push_back(*a);
+            both.emplace_back(*a, time_share(stamps, k));
             ++best.ahead_heights;
         }
     }
     best.local_heights = static_cast<int>(heights.size());
     if (best.local_heights >= 3 && best.local_heights >= o.min_local_share * best.keyframes) {
         const double median = quantile(heights, 0.5);
-        best.camera_height_units = quantile(both, 0.5);
+        best.camera_height_units = weighted_median(std::move(both));
         // The spread of the drift, not of the head's bob: heights smoothed over a few keyframes
         // (about a second and a half, three steps) first.
         const std::size_t count = heights.size(), width = std::min<std::size_t>(o.spread_window, count);

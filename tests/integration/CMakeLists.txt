@@ -9,7 +9,7 @@ add_dependencies(test_cli_sim blindnav)
 # The map file fuzzer (clang-14 libFuzzer), bounded to 30 s; skipped when clang is not installed.
 add_test(NAME fuzz_map_file COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR}/fuzz 30)
 set_tests_properties(fuzz_map_file PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)
-blindnav_test(test_slam_record integration SOURCES test_slam_record.cpp
+blindnav_test(test_slam_record integration SERIAL "SlamRecord.Threaded*" SOURCES test_slam_record.cpp
               LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile opencv_imgproc)
 blindnav_test(test_localize integration WHOLE SOURCES test_localize.cpp
               LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile blindnav_place blindnav_guidance
@@ -31,7 +31,7 @@ target_compile_definitions(test_obstacles PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOU
 blindnav_test(test_cli_detect integration SOURCES test_cli_detect.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_detect PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_detect blindnav)
-blindnav_test(test_daemon_e2e integration WHOLE SOURCES test_daemon_e2e.cpp
+blindnav_test(test_daemon_e2e integration WHOLE SERIAL ALONE SOURCES test_daemon_e2e.cpp
               LIBS blindnav_button_drivers blindnav_mapfile nlohmann_json::nlohmann_json)
 target_compile_definitions(test_daemon_e2e PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>"
                            BLINDNAVD_EXE="$<TARGET_FILE:blindnavd>")
