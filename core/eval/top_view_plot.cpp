@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/geometry/point_spread.hpp"
 
 namespace blindnav::eval {
 
@@ -19,14 +20,9 @@ void plot_top_view(const std::vector<PlotSeries>& series, const std::string& tit
     }
     // Principal axes of the first series.
     const auto& ref = series.front().positions;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : ref)
-        mean += p;
-    mean /= static_cast<double>(ref.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : ref)
-        cov += (p - mean) * (p - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const geometry::PointSpread spread = geometry::point_spread(ref);
+    const Eigen::Vector3d& mean = spread.mean;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread.scatter);
     const Eigen::Vector3d ax = eig.eigenvectors().col(2), ay = eig.eigenvectors().col(1);
 
     double min_u = 1e300, max_u = -1e300, min_v = 1e300, max_v = -1e300;

@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 
 #include "core/common/splitmix64.hpp"
+#include "core/geometry/point_spread.hpp"
 
 namespace blindnav::guidance {
 namespace {
@@ -27,14 +28,8 @@ double quantile(std::vector<double> v, double q) {
 // the cameras' mean up (tilted along the path by the gaze's pitch) with the travel direction taken
 // out. Oriented like the cameras' up.
 Eigen::Vector3d up_from_path(const std::vector<Eigen::Vector3d>& centres, const Eigen::Vector3d& cameras_up) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& c : centres)
-        mean += c;
-    mean /= static_cast<double>(centres.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& c : centres)
-        cov += (c - mean) * (c - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues ascending
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(
+        geometry::point_spread(centres).scatter);  // ascending
     const Eigen::Vector3d values = eig.eigenvalues();
     const Eigen::Vector3d travel = eig.eigenvectors().col(2);
     if (values(1) > 0.01 * values(2) && values(0) < 0.01 * values(1)) {
@@ -90,10 +85,11 @@ double median_height(const Plane& plane, const std::vector<Eigen::Vector3d>& cen
 }
 
 // The camera height above the floor among `points` within `radius` of `centre` (measured across
-// `up`): the median of the densest band of heights near `expected`; nothing without `min_points` in it.
+// `up`): the median of the densest band of heights (`band` wide) near `expected`; nothing without
+// `min_points` in it.
 std::optional<double> local_height(const Eigen::Vector3d& centre, const std::vector<Eigen::Vector3d>& points,
                                    const Eigen::Vector3d& up, double expected, double radius, int min_points,
-                                   const FloorFitOptions& o) {
+                                   double band) {
     std::vector<double> depths;
     const double r2 = radius * radius;
     for (const auto& p : points) {
@@ -107,10 +103,9 @@ std::optional<double> local_height(const Eigen::Vector3d& centre, const std::vec
     if (depths.size() < static_cast<std::size_t>(min_points))
         return std::nullopt;
     std::sort(depths.begin(), depths.end());
-    const double window = o.local_window * expected;
     std::size_t best_first = 0, best_count = 0;
     for (std::size_t first = 0, last = 0; last < depths.size(); ++last) {
-        while (depths[last] - depths[first] > window)
+        while (depths[last] - depths[first] > band)
             ++first;
         if (last - first + 1 > best_count) {
             best_count = last - first + 1;
@@ -215,19 +210,13 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
         if (std::abs(best.plane.signed_distance(p)) < o.tolerance * best.camera_height_units)
             in.push_back(p);
     }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : in)
-        mean += p;
-    mean /= static_cast<double>(in.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : in)
-        cov += (p - mean) * (p - mean).transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU);
+    const geometry::PointSpread spread = geometry::point_spread(in);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(spread.scatter, Eigen::ComputeFullU);
     Eigen::Vector3d n = svd.matrixU().col(2);
     if (n.dot(best.plane.normal) < 0)
         n = -n;
     if (n.dot(up) >= min_cos)
-        best.plane = Plane{n, -n.dot(mean)};
+        best.plane = Plane{n, -n.dot(spread.mean)};
     best.camera_height_units = median_height(best.plane, centres);
     best.inliers = static_cast<int>(in.size());
     best.candidates = static_cast<int>(candidates.size());
@@ -250,7 +239,7 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
                 under.push_back(candidates[i]);
         }
         const auto h = local_height(centres[k], under, best.plane.normal, h0, o.local_radius * h0,
-                                    o.min_local_points, o);
+                                    o.min_local_points, o.local_window * h0);
         best.keyframe_heights.push_back(h.value_or(0.0));
         if (h) {
             heights.push_back(*h);
@@ -262,7 +251,8 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
                 ahead.push_back(p->position());
         }
         if (const auto a = local_height(centres[k], ahead, best.plane.normal, h0,
-                                        std::numeric_limits<double>::infinity(), o.min_ahead_points, o)) {
+                                        std::numeric_limits<double>::infinity(), o.min_ahead_points,
+                                        o.local_window * h0)) {
             both.emplace_back(*a, time_share(stamps, k));
             ++best.ahead_heights;
         }

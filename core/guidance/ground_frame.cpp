@@ -43,12 +43,4 @@ std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, do
     return ground_frame_on_floor(map, *floor, eye_height_m / floor->camera_height_units);
 }
 
-std::optional<GroundFrame> ground_frame_with_scale(const data::Map& map, double metres_per_unit,
-                                                   std::string* reason) {
-    const auto floor = fit_floor(map, reason);
-    if (!floor)
-        return std::nullopt;
-    return ground_frame_on_floor(map, *floor, metres_per_unit);
-}
-
 }  // namespace blindnav::guidance

@@ -38,11 +38,8 @@ class GroundFrame {
 // The route's ground frame on `floor` (its normal is up), origin under the first keyframe.
 GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit);
 // The route's ground frame: floor from fit_floor, scale from the eye height (automatic scale, the
-// issue's way 1), origin at the first keyframe's foot point.
+// issue's way 1), origin under the first keyframe.
 std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,
                                                         std::string* reason = nullptr);
-// The same floor and origin with the scale given (check points or a set value: map_scale.hpp).
-std::optional<GroundFrame> ground_frame_with_scale(const data::Map& map, double metres_per_unit,
-                                                   std::string* reason = nullptr);
 
 }  // namespace blindnav::guidance

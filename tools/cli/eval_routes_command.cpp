@@ -17,7 +17,6 @@
 #include "core/common/error.hpp"
 #include "core/eval/alignment.hpp"
 #include "core/eval/trajectory_error.hpp"
-#include "core/guidance/floor_fit.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
@@ -49,8 +48,8 @@ struct RunResult {
     // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
     double true_local_scale = 0;
     double scale_spread = -1;  // the floor's local heights: how far the map's scale drifts, share
-    double eye_height_scale =
-        0;  // the same from the floor and the eye height, as navigate finds it (0: none)
+    // The same from the floor and the eye height, as navigate finds it (0: none).
+    double eye_height_scale = 0;
 };
 
 double median(std::vector<double> v) {
@@ -132,13 +131,14 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     }
     try {
         // What a user's guidance would use: every metre said depends on it.
-        r.eye_height_scale =
-            session::route_geometry(recorder.map(), spec.eye_height, false, route).frame.metres_per_unit();
+        const session::RouteGeometry geometry =
+            session::route_geometry(recorder.map(), spec.eye_height, false, route);
+        r.eye_height_scale = geometry.frame.metres_per_unit();
+        if (geometry.floor.height_spread > 0)
+            r.scale_spread = geometry.floor.height_spread;
     } catch (const Error& e) {
         std::cerr << route << " seed " << seed << ": no automatic scale: " << e.what() << "\n";
     }
-    if (const auto floor = guidance::fit_floor(recorder.map()); floor && floor->height_spread > 0)
-        r.scale_spread = floor->height_spread;
     return r;
 }
 
