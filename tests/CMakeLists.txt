@@ -13,7 +13,7 @@ target_compile_definitions(blindnav_test_support PRIVATE BLINDNAV_SHARED_DIR="${
 # costly and would otherwise run once per test case.
 # SERIAL: the tests matching this gtest filter (for WHOLE, any value: the program) run alone. They
 # measure threads keeping up in real time, which tests running beside them on two cores starve
-# (threaded L came out 0.66-0.68 % beside them, 0.17 % alone).
+# (threaded L came out 0.66-0.68 % beside them, 0.17-0.21 % alone).
 function(blindnav_test name label)
   cmake_parse_arguments(T "WHOLE" "SERIAL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
