@@ -84,7 +84,8 @@ TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
 // `eval routes` records a synthetic route per seed and reports each run and their median and worst:
 // two seeds of the straight route, procedural textures (no shared data needed).
 TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
-    const auto r = test::run_command(kExe + " eval routes --routes straight --seeds 4,5 --no-photos");
+    const auto r =
+        test::run_command(kExe + " eval routes --routes straight --seeds 4,5 --no-photos --truth-check");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     std::vector<nlohmann::json> runs;
     nlohmann::json summary;
@@ -113,6 +114,25 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_GT(j.at("scale_spread_percent").get<double>(), 0.0);
         EXPECT_LT(j.at("scale_spread_percent").get<double>(), 2.0);
         shares.push_back(j.at("ate_percent").get<double>());
+        // Against the scene's truth: a FAST corner is found to the pixel on its level, so the
+        // median observation error (two observations' and the depth lookup's) is about a pixel on
+        // level 0 and grows with the level. Poses or points off by one frame would put it at
+        // several pixels; a check that compared the map with itself, at zero.
+        const auto& t = j.at("truth_check");
+        const auto levels = t.at("median_error_px").get<std::vector<double>>();
+        ASSERT_EQ(levels.size(), 8u);
+        EXPECT_GT(levels[0], 0.3);
+        EXPECT_LT(levels[0], 2.0);
+        EXPECT_GT(levels[7], levels[0]);
+        EXPECT_GT(t.at("share_beyond_3_sigma").get<double>(), 0.0);
+        EXPECT_LT(t.at("share_beyond_3_sigma").get<double>(), 0.2);
+        EXPECT_GT(t.at("points").get<int>(), 1000);
+        // The recorded keyframes drift about as much as the frames; an adjustment started from the
+        // truth moves off it (it ran) but stays within the bar on a straight walk.
+        EXPECT_GT(t.at("keyframe_ate_mm").get<double>(), 0.3 * j.at("ate_mm").get<double>());
+        EXPECT_LT(t.at("keyframe_ate_mm").get<double>(), 3.0 * j.at("ate_mm").get<double>());
+        EXPECT_GT(t.at("truth_start_ate_mm").get<double>(), 0.0);
+        EXPECT_LT(t.at("truth_start_ate_mm").get<double>() / 1000 / j.at("length_m").get<double>(), 0.0015);
     }
     EXPECT_EQ(runs[0].at("seed"), 4);
     EXPECT_EQ(runs[1].at("seed"), 5);

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "tools/cli/commands.hpp"
 #include "tools/cli/photo_paths.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/truth_check.hpp"
 
 namespace blindnav::cli {
 namespace {
@@ -33,7 +35,7 @@ struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::string textures, traj_dir;
-    bool no_photos = false, threaded = false;
+    bool no_photos = false, threaded = false, truth_check = false;
     int features = 0;  // 0: the camera default (2000)
 };
 
@@ -50,6 +52,7 @@ struct RunResult {
     double scale_spread = -1;  // the floor's local heights: how far the map's scale drifts, share
     // The same from the floor and the eye height, as navigate finds it (0: none).
     double eye_height_scale = 0;
+    std::optional<TruthCheck> truth_check;
 };
 
 double median(std::vector<double> v) {
@@ -89,7 +92,9 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     if (a.features > 0)
         settings.orb.n_features = a.features;
     slam::Recorder recorder(settings, {.sequential = !a.threaded});
-    RunResult r{route, seed};
+    RunResult r;
+    r.route = route;
+    r.seed = seed;
     io::Trajectory truth;
     cv::Mat grey;
     Progress progress(route + " seed " + std::to_string(seed));
@@ -126,6 +131,12 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         r.ate_m = ate.stats.rmse;
         r.true_scale = ate.alignment.scale;
         r.true_local_scale = median_local_scale(truth, estimate, ate.pairs);
+        if (a.truth_check) {
+            std::vector<double> level_sigma2;
+            for (int l = 0; l < settings.orb.n_levels; ++l)
+                level_sigma2.push_back(std::pow(settings.orb.scale_factor, 2 * l));
+            r.truth_check = check_against_truth(simulation, recorder.map(), ate.alignment, level_sigma2);
+        }
     } else {
         r.ate_m = -1;  // nothing to align: reported, and counted as a failure
     }
@@ -143,7 +154,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
 }
 
 nlohmann::ordered_json to_json(const RunResult& r) {
-    return {
+    nlohmann::ordered_json j{
         {"route", r.route},
         {"seed", r.seed},
         {"frames", r.frames},
@@ -162,6 +173,15 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"scale_spread_percent",
          r.scale_spread < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * r.scale_spread)},
         {"seconds", r.seconds}};
+    if (r.truth_check) {
+        const TruthCheck& t = *r.truth_check;
+        j["truth_check"] = {{"median_error_px", t.median_error_px},
+                            {"share_beyond_3_sigma", t.share_beyond_3_sigma},
+                            {"points", t.points},
+                            {"keyframe_ate_mm", 1000 * t.keyframe_ate_m},
+                            {"truth_start_ate_mm", 1000 * t.truth_start_ate_m}};
+    }
+    return j;
 }
 
 void run(const EvalRoutesArgs& a) {
@@ -223,6 +243,9 @@ void add_eval_routes(CLI::App* eval) {
         ->check(CLI::ExistingDirectory);
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
+    cmd->add_flag("--truth-check", a->truth_check,
+                  "also measure each map's observations against the scene's truth, and the drift of an "
+                  "adjustment started from the truth (see tools/cli/truth_check.hpp)");
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
     cmd->callback([a] { run(*a); });

@@ -1,0 +1,135 @@
+#include "tools/cli/truth_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/eval/alignment.hpp"
+#include "core/optimize/bundle_adjuster.hpp"
+#include "core/sim/renderer.hpp"
+
+namespace blindnav::cli {
+namespace {
+
+Eigen::Vector2d project(const camera::PinholeCamera& cam, const Eigen::Vector3d& pc) {
+    return {cam.fx() * pc.x() / pc.z() + cam.cx(), cam.fy() * pc.y() / pc.z() + cam.cy()};
+}
+
+double rms_after_alignment(const std::vector<Eigen::Vector3d>& estimate,
+                           const std::vector<Eigen::Vector3d>& truth) {
+    if (estimate.size() < 3)
+        return -1;
+    const Sim3 a = eval::align_points(estimate, truth, eval::AlignMode::sim3);
+    double sum = 0;
+    for (std::size_t i = 0; i < estimate.size(); ++i)
+        sum += (a.apply(estimate[i]) - truth[i]).squaredNorm();
+    return std::sqrt(sum / static_cast<double>(estimate.size()));
+}
+
+double median_of(std::vector<double> v) {
+    if (v.empty())
+        return 0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Map& map,
+                               const Sim3& estimate_to_truth, const std::vector<double>& level_sigma2) {
+    const camera::PinholeCamera cam = simulation.camera().pinhole();
+    const auto& samples = simulation.samples(sim::Pass::record);
+    const sim::Renderer renderer(simulation.world(sim::Pass::record), cam);
+    sim::RenderTarget target;
+    const Sim3 to_map = estimate_to_truth.inverse();
+
+    // True poses, and each point's true position from the first keyframe that saw it.
+    struct TruePoint {
+        Eigen::Vector3d world;
+        data::KeyframeId source;
+    };
+    std::map<data::PointId, TruePoint> truth;
+    std::map<data::KeyframeId, Eigen::Isometry3d> true_pose;  // camera-to-world, truth frame
+    const std::vector<data::KeyframeId> order = map.keyframes_in_order();
+    for (data::KeyframeId id : order) {
+        const data::Keyframe* kf = map.keyframe(id);
+        const Eigen::Isometry3d pose = samples.at(kf->frame_index()).camera_to_world;
+        true_pose[id] = pose;
+        renderer.render(pose, target);
+        for (std::size_t i = 0; i < kf->points().size(); ++i) {
+            const data::PointId pid = kf->point(i);
+            if (pid == data::kNone || truth.count(pid) != 0 || map.point(pid) == nullptr)
+                continue;
+            const Eigen::Vector2d& uv = kf->features().undistorted[i];
+            const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+            if (u < 0 || v < 0 || u >= target.inverse_depth.cols || v >= target.inverse_depth.rows)
+                continue;
+            const float inverse_depth = target.inverse_depth.at<float>(v, u);
+            if (inverse_depth <= 0)
+                continue;  // the sky
+            const Eigen::Vector3d ray((uv.x() - cam.cx()) / cam.fx(), (uv.y() - cam.cy()) / cam.fy(), 1.0);
+            truth[pid] = {pose * (ray / inverse_depth), id};
+        }
+    }
+
+    TruthCheck out;
+    out.points = static_cast<int>(truth.size());
+    std::vector<std::vector<double>> errors(level_sigma2.size());
+    std::size_t observations = 0, beyond = 0;
+    optimize::BaProblem ba;
+    std::map<data::KeyframeId, std::size_t> camera_index;
+    std::map<data::PointId, std::size_t> point_index;
+    for (data::KeyframeId id : order) {
+        camera_index[id] = ba.cameras.size();
+        ba.cameras.push_back({to_map.apply(true_pose[id]).inverse(), id == order.front()});
+    }
+    for (const auto& [pid, tp] : truth) {
+        point_index[pid] = ba.points.size();
+        ba.points.push_back(to_map.apply(tp.world));
+    }
+    for (data::KeyframeId id : order) {
+        const data::Keyframe* kf = map.keyframe(id);
+        const Eigen::Isometry3d world_to_camera = true_pose[id].inverse();
+        for (std::size_t i = 0; i < kf->points().size(); ++i) {
+            const auto it = truth.find(kf->point(i));
+            if (it == truth.end())
+                continue;
+            const auto level = static_cast<std::size_t>(kf->features().keypoints[i].octave);
+            const Eigen::Vector2d& pixel = kf->features().undistorted[i];
+            ba.observations.push_back(
+                {camera_index[id], point_index[it->first], pixel, 1.0 / level_sigma2[level], false});
+            if (it->second.source == id)
+                continue;  // its own truth
+            const Eigen::Vector3d pc = world_to_camera * it->second.world;
+            const double e = pc.z() > 0 ? (pixel - project(cam, pc)).norm() : 1e9;
+            if (level < errors.size())
+                errors[level].push_back(e);
+            ++observations;
+            if (e >= 3 * std::sqrt(level_sigma2[level]))
+                ++beyond;
+        }
+    }
+    for (const auto& e : errors)
+        out.median_error_px.push_back(median_of(e));
+    out.share_beyond_3_sigma =
+        observations == 0 ? 0 : static_cast<double>(beyond) / static_cast<double>(observations);
+
+    std::vector<Eigen::Vector3d> recorded, true_centres;
+    for (data::KeyframeId id : order) {
+        recorded.push_back(map.keyframe(id)->centre());
+        true_centres.push_back(true_pose[id].translation());
+    }
+    out.keyframe_ate_m = rms_after_alignment(recorded, true_centres);
+    // 50 iterations: from the truth, the adjustment converges within about 20.
+    if (!optimize::bundle_adjust(cam, ba, {50, true, nullptr})) {
+        out.truth_start_ate_m = -1;
+        return out;
+    }
+    std::vector<Eigen::Vector3d> adjusted;
+    for (const optimize::BaCamera& c : ba.cameras)
+        adjusted.push_back(c.world_to_camera.inverse().translation());
+    out.truth_start_ate_m = rms_after_alignment(adjusted, true_centres);
+    return out;
+}
+
+}  // namespace blindnav::cli
