@@ -25,6 +25,20 @@ std::string metres_text(double m) {
     return std::to_string(r) + (r == 1 ? " metre" : " metres");
 }
 
+}  // namespace
+
+std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread) {
+    std::string s = spoken_name(map_name) + " saved";
+    if (!length_m)
+        return s + ", but its floor was not found: verify it before use.";
+    s += ", " + metres_text(*length_m);
+    if (scale_spread > session::kMaxScaleSpread)
+        s += ", but its scale drifts: verify it before use";
+    return s + ".";
+}
+
+namespace {
+
 class RecordSession final : public ModeSession {
   public:
     RecordSession(const camera::CameraSettings& camera, MapStore& store, std::string name,
@@ -71,19 +85,18 @@ class RecordSession final : public ModeSession {
         try {
             const session::SavedMap saved =
                 session::save_recording(recorder_, camera_, store_.path_of(name_));
-            std::string length;
+            std::optional<double> length;
+            double spread = 0;
             try {
                 const auto geometry =
                     session::route_geometry(recorder_.map(), guidance_.eye_height_m, false, name_);
-                length = ", " + metres_text(geometry.route.length());
-                if (geometry.floor.height_spread > session::kMaxScaleSpread)
-                    length += ", but its scale drifts: verify it before use";
+                length = geometry.route.length();
+                spread = geometry.floor.height_spread;
             } catch (const Error&) {
-                length = ", but its floor was not found: verify it before use";
+                length.reset();  // no floor: said so
             }
             saved_bytes_ = saved.bytes;
-            return say("map", spoken_name(name_) + " saved" + length + ".", kInfoPriority, "arrived",
-                       "triple");
+            return say("map", saved_sentence(name_, length, spread), kInfoPriority, "arrived", "triple");
         } catch (const Error& e) {
             save_error_ = e.what();
             return say("error", "The map could not be saved.", kUrgentPriority, "error", "long");

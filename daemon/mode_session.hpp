@@ -63,4 +63,9 @@ std::unique_ptr<ModeSession> make_navigate_session(const camera::CameraSettings&
 // Map names are spoken: "route-3" is said "route 3".
 std::string spoken_name(const std::string& map_name);
 
+// What the helper hears when a recording is saved: the route's length, and a warning to verify the
+// map first when its floor was not found (`length_m` empty: no metric scale) or its scale drifts
+// along the route by more than verify accepts (session::kMaxScaleSpread).
+std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread);
+
 }  // namespace blindnav::daemon

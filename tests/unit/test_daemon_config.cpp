@@ -9,6 +9,7 @@
 #include "core/mapfile/map_file.hpp"
 #include "daemon/config.hpp"
 #include "daemon/map_store.hpp"
+#include "daemon/mode_session.hpp"
 #include "daemon/state_store.hpp"
 #include "tests/support/map_fixture.hpp"
 
@@ -32,6 +33,28 @@ std::string expect_config_error(const std::string& yaml, const std::string& base
     }
     ADD_FAILURE() << "accepted:\n" << yaml;
     return {};
+}
+
+// What the helper hears when a recording is saved: the length, and a warning whenever the map
+// must be verified before a blind user relies on it.
+TEST(SavedSentence, SaysTheLengthAndWarnsWhenTheMapNeedsVerifying) {
+    const std::string good = saved_sentence("route-3", 24.4, 0.02);
+    EXPECT_EQ(good.rfind("route 3 saved", 0), 0u) << good;
+    EXPECT_NE(good.find("24 metres"), std::string::npos) << good;
+    EXPECT_EQ(good.find("verify"), std::string::npos) << good;
+    EXPECT_NE(saved_sentence("r", 1.2, 0).find(", 1 metre."), std::string::npos);
+
+    // At the limit verify still accepts, no warning; beyond it, one.
+    EXPECT_EQ(saved_sentence("route-3", 24.4, session::kMaxScaleSpread).find("verify"), std::string::npos);
+    const std::string drifting = saved_sentence("route-3", 24.4, session::kMaxScaleSpread + 0.01);
+    EXPECT_NE(drifting.find("scale drifts"), std::string::npos) << drifting;
+    EXPECT_NE(drifting.find("verify it before use"), std::string::npos) << drifting;
+
+    // Without a floor there is no metric scale: no length is said, and the map must be verified.
+    const std::string no_floor = saved_sentence("route-3", std::nullopt, 0);
+    EXPECT_NE(no_floor.find("floor was not found"), std::string::npos) << no_floor;
+    EXPECT_NE(no_floor.find("verify it before use"), std::string::npos) << no_floor;
+    EXPECT_EQ(no_floor.find("metre"), std::string::npos) << no_floor;
 }
 
 TEST(DaemonConfig, MinimalFileGetsDefaultsAndResolvedPaths) {
