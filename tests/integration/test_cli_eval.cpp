@@ -127,6 +127,12 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_GT(t.at("share_beyond_3_sigma").get<double>(), 0.0);
         EXPECT_LT(t.at("share_beyond_3_sigma").get<double>(), 0.2);
         EXPECT_GT(t.at("points").get<int>(), 1000);
+        // A frame's mean error: at least what independent errors give (hundreds of observations:
+        // a few hundredths of a pixel), and well under a pixel.
+        EXPECT_GT(t.at("frame_mean_expected_px").get<double>(), 0.01);
+        EXPECT_GT(t.at("frame_mean_error_px").get<double>(),
+                  0.5 * t.at("frame_mean_expected_px").get<double>());
+        EXPECT_LT(t.at("frame_mean_error_px").get<double>(), 1.0);
         // The recorded keyframes drift about as much as the frames; an adjustment started from the
         // truth moves off it (it ran) but stays within the bar on a straight walk.
         EXPECT_GT(t.at("keyframe_ate_mm").get<double>(), 0.3 * j.at("ate_mm").get<double>());

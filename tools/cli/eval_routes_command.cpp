@@ -178,6 +178,8 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         j["truth_check"] = {{"median_error_px", t.median_error_px},
                             {"share_beyond_3_sigma", t.share_beyond_3_sigma},
                             {"points", t.points},
+                            {"frame_mean_error_px", t.frame_mean_error_px},
+                            {"frame_mean_expected_px", t.frame_mean_expected_px},
                             {"keyframe_ate_mm", 1000 * t.keyframe_ate_m},
                             {"truth_start_ate_mm", 1000 * t.truth_start_ate_m}};
     }

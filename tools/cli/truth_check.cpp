@@ -87,9 +87,14 @@ TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Ma
         point_index[pid] = ba.points.size();
         ba.points.push_back(to_map.apply(tp.world));
     }
+    double frame_mean2 = 0, frame_expected2 = 0;
+    int frames = 0;
     for (data::KeyframeId id : order) {
         const data::Keyframe* kf = map.keyframe(id);
         const Eigen::Isometry3d world_to_camera = true_pose[id].inverse();
+        Eigen::Vector2d frame_sum = Eigen::Vector2d::Zero();
+        double frame_sum2 = 0;
+        int frame_count = 0;
         for (std::size_t i = 0; i < kf->points().size(); ++i) {
             const auto it = truth.find(kf->point(i));
             if (it == truth.end())
@@ -101,13 +106,30 @@ TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Ma
             if (it->second.source == id)
                 continue;  // its own truth
             const Eigen::Vector3d pc = world_to_camera * it->second.world;
-            const double e = pc.z() > 0 ? (pixel - project(cam, pc)).norm() : 1e9;
+            const Eigen::Vector2d ev =
+                pc.z() > 0 ? Eigen::Vector2d(pixel - project(cam, pc)) : Eigen::Vector2d(1e9, 0);
+            const double e = ev.norm();
             if (level < errors.size())
                 errors[level].push_back(e);
             ++observations;
-            if (e >= 3 * std::sqrt(level_sigma2[level]))
+            if (e >= 3 * std::sqrt(level_sigma2[level])) {
                 ++beyond;
+                continue;
+            }
+            frame_sum += ev;
+            frame_sum2 += ev.squaredNorm();
+            ++frame_count;
         }
+        if (frame_count >= 20) {
+            const double n = frame_count;
+            frame_mean2 += (frame_sum / n).squaredNorm();
+            frame_expected2 += frame_sum2 / (n * n);
+            ++frames;
+        }
+    }
+    if (frames > 0) {
+        out.frame_mean_error_px = std::sqrt(frame_mean2 / frames);
+        out.frame_mean_expected_px = std::sqrt(frame_expected2 / frames);
     }
     for (const auto& e : errors)
         out.median_error_px.push_back(median_of(e));

@@ -19,8 +19,13 @@ struct TruthCheck {
     std::vector<double> median_error_px;  // per pyramid level, of the observations against the truth
     double share_beyond_3_sigma = 0;      // of all observations: 3 level-scaled pixels or more
     int points = 0;                       // points given a true position
-    double keyframe_ate_m = 0;            // the recorded keyframes against the truth
-    double truth_start_ate_m = 0;         // the keyframes after an adjustment started from the truth
+    // Errors that a whole frame shares: the RMS over keyframes of the mean error vector of a
+    // keyframe's observations (those within 3 sigma), and what independent errors of the same
+    // size would give. A common error well above the expected one drives drift (see the note of
+    // 2026-12-17 in issue 4: shuffling the errors between frames removes most of it).
+    double frame_mean_error_px = 0, frame_mean_expected_px = 0;
+    double keyframe_ate_m = 0;     // the recorded keyframes against the truth
+    double truth_start_ate_m = 0;  // the keyframes after an adjustment started from the truth
 };
 
 // `estimate_to_truth` is the Sim(3) alignment of the recorded trajectory with the truth;
