@@ -95,8 +95,14 @@ int clip_and_project(const std::array<Eigen::Vector3d, 4>& in, const camera::Pin
 
 }  // namespace
 
-Renderer::Renderer(const World& world, const camera::PinholeCamera& camera)
-    : world_(world), camera_(camera), k_inverse_(camera.K().inverse()) {
+Renderer::Renderer(const World& world, const camera::PinholeCamera& camera, int supersampling)
+    : world_(world), camera_(camera), supersampling_(std::max(1, supersampling)) {
+    // Pixel x of the camera covers fine pixels s*x .. s*x + s - 1, whose centres average to
+    // s*x + (s - 1)/2: hence the fine principal point.
+    const double s = supersampling_;
+    fine_camera_ = camera::PinholeCamera(s * camera.fx(), s * camera.fy(), s * camera.cx() + (s - 1) / 2,
+                                         s * camera.cy() + (s - 1) / 2, supersampling_ * camera.width(),
+                                         supersampling_ * camera.height());
     if (!camera.distortion().is_zero()) {
         // For each output (distorted) pixel, where it lies in the ideal pinhole image.
         map_x_.create(camera.height(), camera.width(), CV_32F);
@@ -132,23 +138,38 @@ void Renderer::render(const Eigen::Isometry3d& camera_to_world, RenderTarget& ta
 
 void Renderer::render_ideal(const Eigen::Isometry3d& camera_to_world, RenderTarget& target,
                             float gain) const {
-    const int w = camera_.width(), h = camera_.height();
-    target.bgr.create(h, w, CV_8UC3);
+    if (supersampling_ == 1) {
+        draw_pass(camera_, camera_to_world, target, gain, true);
+        return;
+    }
+    draw_pass(fine_camera_, camera_to_world, fine_, gain, true);
+    cv::resize(fine_.bgr, target.bgr, cv::Size(camera_.width(), camera_.height()), 0, 0, cv::INTER_AREA);
+    draw_pass(camera_, camera_to_world, target, gain, false);
+}
+
+void Renderer::draw_pass(const camera::PinholeCamera& camera, const Eigen::Isometry3d& camera_to_world,
+                         RenderTarget& target, float gain, bool colour) const {
+    const int w = camera.width(), h = camera.height();
+    if (colour)
+        target.bgr.create(h, w, CV_8UC3);
     target.surface_ids.create(h, w, CV_16UC1);
     target.inverse_depth.create(h, w, CV_32FC1);
     target.surface_ids.setTo(0);
     target.inverse_depth.setTo(0);
-    const Eigen::Matrix3d ray_matrix = camera_to_world.linear() * k_inverse_;  // pixel -> world ray
-    draw_background(ray_matrix, target.bgr, gain);
+    // pixel -> world ray
+    const Eigen::Matrix3d ray_matrix = camera_to_world.linear() * camera.K().inverse();
+    if (colour)
+        draw_background(camera, ray_matrix, target.bgr, gain);
     for (std::size_t i = 0; i < world_.surfaces.size(); ++i) {
-        draw_surface(i, camera_to_world, ray_matrix, target, gain);
+        draw_surface(i, camera, camera_to_world, ray_matrix, target, gain, colour);
     }
 }
 
-void Renderer::draw_background(const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr, float gain) const {
+void Renderer::draw_background(const camera::PinholeCamera& camera, const Eigen::Matrix3d& ray_matrix,
+                               cv::Mat& bgr, float gain) const {
     // Sky shade by elevation of the ray through the row's centre.
     for (int y = 0; y < bgr.rows; ++y) {
-        const Eigen::Vector3d ray = (ray_matrix * Eigen::Vector3d(camera_.cx(), y, 1)).normalized();
+        const Eigen::Vector3d ray = (ray_matrix * Eigen::Vector3d(camera.cx(), y, 1)).normalized();
         const float u = static_cast<float>(std::clamp(ray.y(), 0.0, 1.0));
         const Eigen::Vector3f c =
             gain * (world_.background_bottom + u * (world_.background_top - world_.background_bottom));
@@ -158,8 +179,9 @@ void Renderer::draw_background(const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr, 
     }
 }
 
-void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_to_world,
-                            const Eigen::Matrix3d& ray_matrix, RenderTarget& target, float gain) const {
+void Renderer::draw_surface(std::size_t index, const camera::PinholeCamera& camera,
+                            const Eigen::Isometry3d& camera_to_world, const Eigen::Matrix3d& ray_matrix,
+                            RenderTarget& target, float gain, bool colour) const {
     const Surface& s = world_.surfaces[index];
     const Eigen::Vector3d c = camera_to_world.translation();
     const Eigen::Matrix3d world_to_camera = camera_to_world.linear().transpose();
@@ -172,7 +194,7 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
     for (int i = 0; i < 4; ++i)
         corners[static_cast<std::size_t>(i)] = world_to_camera * (s.corner(i) - c);
     std::array<Vertex, 8> poly;
-    const int count = clip_and_project(corners, camera_, poly);
+    const int count = clip_and_project(corners, camera, poly);
     if (count < 3) {
         return;
     }
@@ -183,7 +205,7 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
         xmin = std::min(xmin, poly[static_cast<std::size_t>(i)].x);
         xmax = std::max(xmax, poly[static_cast<std::size_t>(i)].x);
     }
-    const int w = camera_.width(), h = camera_.height();
+    const int w = camera.width(), h = camera.height();
     const int y_begin = std::max(0, static_cast<int>(std::ceil(ymin)));
     const int y_end = std::min(h - 1, static_cast<int>(std::floor(ymax)));
     if (y_begin > y_end || xmax < 0 || xmin > w - 1) {
@@ -239,6 +261,11 @@ void Renderer::draw_surface(std::size_t index, const Eigen::Isometry3d& camera_t
             const float inv_depth = fw * inv_k;
             if (!(inv_depth > *zbuf))
                 continue;
+            if (!colour) {
+                *zbuf = inv_depth;
+                *ids = id;
+                continue;
+            }
             const float rw = 1.0f / fw;
             const float su = fs * rw, tv = ft * rw;
             // Texel footprint of this pixel from the derivatives of s and t (for the mip level).

@@ -20,8 +20,12 @@ struct RenderTarget {
 class Renderer {
   public:
     // The world must outlive the renderer. A camera with distortion renders the ideal image and
-    // then warps it through the distortion model.
-    Renderer(const World& world, const camera::PinholeCamera& camera);
+    // then warps it through the distortion model. With `supersampling` > 1 the colour is drawn at
+    // that many times the resolution and averaged down (a box filter in the image, as a sensor
+    // integrates light); the depth and surface buffers stay at the camera's pixels. Mip filtering
+    // alone blurs evenly in the texture, which on walls and floor seen at a slant is lopsided in the
+    // image and shifts corners towards the far side (issue 4, note of 2026-12-17).
+    Renderer(const World& world, const camera::PinholeCamera& camera, int supersampling = 1);
 
     // `gain` scales brightness (exposure). Reuses the buffers of `target`.
     void render(const Eigen::Isometry3d& camera_to_world, RenderTarget& target, float gain = 1.0f) const;
@@ -31,15 +35,22 @@ class Renderer {
 
   private:
     void render_ideal(const Eigen::Isometry3d& camera_to_world, RenderTarget& target, float gain) const;
-    void draw_background(const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr, float gain) const;
-    void draw_surface(std::size_t index, const Eigen::Isometry3d& camera_to_world,
-                      const Eigen::Matrix3d& ray_matrix, RenderTarget& target, float gain) const;
+    // Draws every surface with `camera` into `target`; without colour only depth and ids.
+    void draw_pass(const camera::PinholeCamera& camera, const Eigen::Isometry3d& camera_to_world,
+                   RenderTarget& target, float gain, bool colour) const;
+    void draw_background(const camera::PinholeCamera& camera, const Eigen::Matrix3d& ray_matrix, cv::Mat& bgr,
+                         float gain) const;
+    void draw_surface(std::size_t index, const camera::PinholeCamera& camera,
+                      const Eigen::Isometry3d& camera_to_world, const Eigen::Matrix3d& ray_matrix,
+                      RenderTarget& target, float gain, bool colour) const;
 
     const World& world_;
     camera::PinholeCamera camera_;
-    Eigen::Matrix3d k_inverse_;
-    cv::Mat map_x_, map_y_;       // distortion warp (empty without distortion)
-    mutable RenderTarget ideal_;  // scratch for the distortion warp
+    int supersampling_ = 1;
+    camera::PinholeCamera fine_camera_;  // the camera at `supersampling_` times the resolution
+    mutable RenderTarget fine_;          // scratch for the supersampled colour
+    cv::Mat map_x_, map_y_;              // distortion warp (empty without distortion)
+    mutable RenderTarget ideal_;         // scratch for the distortion warp
 };
 
 }  // namespace blindnav::sim

@@ -226,8 +226,9 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
     add_obstacles(navigate_world_,
                   spec_.obstacles ? *spec_.obstacles : place_obstacles(spec_, navigate_plan_, photos, rng),
                   photos, spec_.seed);
-    record_renderer_ = std::make_unique<Renderer>(record_world_, camera_.pinhole());
-    navigate_renderer_ = std::make_unique<Renderer>(navigate_world_, camera_.pinhole());
+    record_renderer_ = std::make_unique<Renderer>(record_world_, camera_.pinhole(), camera_.supersampling);
+    navigate_renderer_ =
+        std::make_unique<Renderer>(navigate_world_, camera_.pinhole(), camera_.supersampling);
 }
 
 cv::Mat Simulation::render(Pass pass, const Eigen::Isometry3d& camera_to_world) const {

@@ -29,6 +29,7 @@ struct SimCamera {
     double fx = 525, fy = 525;
     double fps = 30;
     camera::Distortion distortion;  // optional radial distortion (k1, k2)
+    int supersampling = 1;          // colour drawn at this many times the resolution (see Renderer)
 
     camera::PinholeCamera pinhole() const;
 };

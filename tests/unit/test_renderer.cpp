@@ -54,7 +54,7 @@ std::vector<Eigen::Vector3d> inner_corners(const World& w) {
     return out;
 }
 
-void check_chessboard(const camera::PinholeCamera& cam, double max_error_px) {
+void check_chessboard(const camera::PinholeCamera& cam, double max_error_px, int supersampling = 1) {
     Eigen::Isometry3d board = Eigen::Isometry3d::Identity();
     board.linear() = Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitY()).toRotationMatrix() *
                      Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -62,7 +62,7 @@ void check_chessboard(const camera::PinholeCamera& cam, double max_error_px) {
     const World world = chessboard_world(board);
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Renderer renderer(world, cam);
+    const Renderer renderer(world, cam, supersampling);
     cv::Mat grey;
     cv::cvtColor(renderer.render(pose), grey, cv::COLOR_BGR2GRAY);
 
@@ -88,6 +88,13 @@ void check_chessboard(const camera::PinholeCamera& cam, double max_error_px) {
 
 TEST(Renderer, ChessboardCornersAreWhereTheCameraProjectsThem) {
     check_chessboard(camera::PinholeCamera(525, 525, 319.5, 239.5, 640, 480), 0.15);
+}
+
+// Supersampled colour must land on the same pixels: a wrong fine principal point (s * cx instead of
+// s * cx + (s - 1) / 2) shifts every corner by a quarter pixel at 2x.
+TEST(Renderer, SupersampledChessboardCornersAreWhereTheCameraProjectsThem) {
+    check_chessboard(camera::PinholeCamera(525, 525, 319.5, 239.5, 640, 480), 0.15, 2);
+    check_chessboard(camera::PinholeCamera(525, 525, 319.5, 239.5, 640, 480), 0.15, 3);
 }
 
 TEST(Renderer, ChessboardCornersWithRadialDistortion) {

@@ -37,6 +37,7 @@ struct EvalRoutesArgs {
     std::string textures, traj_dir;
     bool no_photos = false, threaded = false, truth_check = false;
     int features = 0;  // 0: the camera default (2000)
+    int supersampling = 1;
 };
 
 struct RunResult {
@@ -86,7 +87,9 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     spec.name = route;
     spec.route = sim::named_route(route);
     spec.seed = seed;
-    sim::Simulation simulation(spec, {}, sim::load_photos(photos));
+    sim::SimCamera camera;
+    camera.supersampling = a.supersampling;
+    sim::Simulation simulation(spec, camera, sim::load_photos(photos));
     camera::CameraSettings settings;
     settings.camera = simulation.camera().pinhole();
     if (a.features > 0)
@@ -210,6 +213,7 @@ void run(const EvalRoutesArgs& a) {
     nlohmann::ordered_json summary{{"type", "summary"},
                                    {"seeds", a.seeds},
                                    {"threaded", a.threaded},
+                                   {"supersampling", a.supersampling},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
         const auto& v = shares[route];
@@ -248,6 +252,9 @@ void add_eval_routes(CLI::App* eval) {
     cmd->add_flag("--truth-check", a->truth_check,
                   "also measure each map's observations against the scene's truth, and the drift of an "
                   "adjustment started from the truth (see tools/cli/truth_check.hpp)");
+    cmd->add_option("--supersampling", a->supersampling,
+                    "render the colour at N times the resolution and average it down (default 1)")
+        ->check(CLI::Range(1, 4));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
     cmd->callback([a] { run(*a); });
