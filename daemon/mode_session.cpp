@@ -93,7 +93,7 @@ class RecordSession final : public ModeSession {
                 length = geometry.route.length();
                 spread = geometry.floor.height_spread;
             } catch (const Error&) {
-                length.reset();  // no floor: said so
+                // No floor, no metric length: the sentence says so.
             }
             saved_bytes_ = saved.bytes;
             return say("map", saved_sentence(name_, length, spread), kInfoPriority, "arrived", "triple");

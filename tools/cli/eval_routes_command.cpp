@@ -18,6 +18,7 @@
 #include "core/common/error.hpp"
 #include "core/eval/alignment.hpp"
 #include "core/eval/trajectory_error.hpp"
+#include "core/feature/orb_extractor.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
@@ -135,10 +136,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         r.true_scale = ate.alignment.scale;
         r.true_local_scale = median_local_scale(truth, estimate, ate.pairs);
         if (a.truth_check) {
-            std::vector<double> level_sigma2;
-            for (int l = 0; l < settings.orb.n_levels; ++l)
-                level_sigma2.push_back(std::pow(settings.orb.scale_factor, 2 * l));
-            r.truth_check = check_against_truth(simulation, recorder.map(), ate.alignment, level_sigma2);
+            const feature::OrbExtractor levels(settings.orb, settings.camera);  // its pixel variances
+            r.truth_check = check_against_truth(simulation, recorder.map(), ate.alignment, levels.sigma2());
         }
     } else {
         r.ate_m = -1;  // nothing to align: reported, and counted as a failure

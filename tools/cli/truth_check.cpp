@@ -4,26 +4,16 @@
 #include <cmath>
 #include <map>
 
-#include "core/eval/alignment.hpp"
+#include "core/common/error.hpp"
+#include "core/eval/trajectory_error.hpp"
 #include "core/optimize/bundle_adjuster.hpp"
 #include "core/sim/renderer.hpp"
 
 namespace blindnav::cli {
 namespace {
 
-Eigen::Vector2d project(const camera::PinholeCamera& cam, const Eigen::Vector3d& pc) {
-    return {cam.fx() * pc.x() / pc.z() + cam.cx(), cam.fy() * pc.y() / pc.z() + cam.cy()};
-}
-
-double rms_after_alignment(const std::vector<Eigen::Vector3d>& estimate,
-                           const std::vector<Eigen::Vector3d>& truth) {
-    if (estimate.size() < 3)
-        return -1;
-    const Sim3 a = eval::align_points(estimate, truth, eval::AlignMode::sim3);
-    double sum = 0;
-    for (std::size_t i = 0; i < estimate.size(); ++i)
-        sum += (a.apply(estimate[i]) - truth[i]).squaredNorm();
-    return std::sqrt(sum / static_cast<double>(estimate.size()));
+double ate_rmse(const io::Trajectory& truth, const io::Trajectory& estimate) {
+    return estimate.size() < 3 ? -1 : eval::absolute_trajectory_error(truth, estimate, {}).stats.rmse;
 }
 
 double median_of(std::vector<double> v) {
@@ -38,6 +28,9 @@ double median_of(std::vector<double> v) {
 TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Map& map,
                                const Sim3& estimate_to_truth, const std::vector<double>& level_sigma2) {
     const camera::PinholeCamera cam = simulation.camera().pinhole();
+    // Keypoints are undistorted pixels; the depth is looked up in the rendered (distorted) image.
+    if (!cam.distortion().is_zero())
+        throw Error("truth check: needs a camera without distortion");
     const auto& samples = simulation.samples(sim::Pass::record);
     const sim::Renderer renderer(simulation.world(sim::Pass::record), cam);
     sim::RenderTarget target;
@@ -107,10 +100,9 @@ TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Ma
                 continue;  // its own truth
             const Eigen::Vector3d pc = world_to_camera * it->second.world;
             const Eigen::Vector2d ev =
-                pc.z() > 0 ? Eigen::Vector2d(pixel - project(cam, pc)) : Eigen::Vector2d(1e9, 0);
+                pc.z() > 0 ? Eigen::Vector2d(pixel - cam.project(pc)) : Eigen::Vector2d(1e9, 0);
             const double e = ev.norm();
-            if (level < errors.size())
-                errors[level].push_back(e);
+            errors[level].push_back(e);
             ++observations;
             if (e >= 3 * std::sqrt(level_sigma2[level])) {
                 ++beyond;
@@ -136,21 +128,22 @@ TruthCheck check_against_truth(const sim::Simulation& simulation, const data::Ma
     out.share_beyond_3_sigma =
         observations == 0 ? 0 : static_cast<double>(beyond) / static_cast<double>(observations);
 
-    std::vector<Eigen::Vector3d> recorded, true_centres;
+    io::Trajectory true_keyframes, recorded;
     for (data::KeyframeId id : order) {
-        recorded.push_back(map.keyframe(id)->centre());
-        true_centres.push_back(true_pose[id].translation());
+        const data::Keyframe* kf = map.keyframe(id);
+        true_keyframes.push_back({kf->stamp().seconds(), true_pose[id]});
+        recorded.push_back({kf->stamp().seconds(), kf->camera_to_world()});
     }
-    out.keyframe_ate_m = rms_after_alignment(recorded, true_centres);
+    out.keyframe_ate_m = ate_rmse(true_keyframes, recorded);
     // 50 iterations: from the truth, the adjustment converges within about 20.
     if (!optimize::bundle_adjust(cam, ba, {50, true, nullptr})) {
         out.truth_start_ate_m = -1;
         return out;
     }
-    std::vector<Eigen::Vector3d> adjusted;
-    for (const optimize::BaCamera& c : ba.cameras)
-        adjusted.push_back(c.world_to_camera.inverse().translation());
-    out.truth_start_ate_m = rms_after_alignment(adjusted, true_centres);
+    io::Trajectory adjusted = recorded;
+    for (std::size_t i = 0; i < adjusted.size(); ++i)
+        adjusted[i].camera_to_world = ba.cameras[i].world_to_camera.inverse();
+    out.truth_start_ate_m = ate_rmse(true_keyframes, adjusted);
     return out;
 }
 
