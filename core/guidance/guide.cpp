@@ -5,6 +5,12 @@
 #include "core/geometry/ground_plane.hpp"
 
 namespace blindnav::guidance {
+namespace {
+
+constexpr double kPassApartM = 3.0;  // two passes of a route over one place lie this far apart along it
+constexpr double kSamePlaceM = 0.3;  // a pass this much farther than the nearest is still "here"
+
+}  // namespace
 
 const char* to_string(NextStep s) {
     switch (s) {
@@ -68,6 +74,22 @@ NextStep Guide::paper_rule(const Eigen::Vector2d& g, double route_s) const {
     return cross > 0 ? NextStep::right : NextStep::left;
 }
 
+geometry::PolylineProjection Guide::first_projection(const Eigen::Vector2d& g) const {
+    // A route that ends where it began (a loop) passes the first position twice, and drift can put
+    // its end the nearer. A walk starts at the start: of the passes about as near as the nearest,
+    // take the earliest.
+    const geometry::Polyline2d& dense = route_.dense();
+    geometry::PolylineProjection best = dense.project(g);
+    while (best.arc_length > kPassApartM) {
+        const geometry::PolylineProjection earlier =
+            dense.project_within(g, 0, best.arc_length - kPassApartM);
+        if (earlier.distance > best.distance + kSamePlaceM)
+            break;
+        best = earlier;
+    }
+    return best;
+}
+
 Guidance Guide::update(const Eigen::Isometry3d& camera_to_world, PoseQuality quality) {
     Guidance out;
     if (quality != PoseQuality::trusted || route_.dense().empty())
@@ -77,7 +99,7 @@ Guidance Guide::update(const Eigen::Isometry3d& camera_to_world, PoseQuality qua
     out.position = g;
     // Stay on the stretch walked so far where the route passes close to itself (loops).
     const geometry::PolylineProjection p =
-        progress_ < 0 ? route_.dense().project(g)
+        progress_ < 0 ? first_projection(g)
                       : route_.dense().project_within(g, progress_ - 3.0, progress_ + 5.0);
     progress_ = p.arc_length;
     out.route_s = p.arc_length;

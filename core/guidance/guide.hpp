@@ -70,6 +70,8 @@ class Guide {
 
   private:
     NextStep paper_rule(const Eigen::Vector2d& position, double route_s) const;
+    // Where on the route the first trusted pose is (no progress yet to stay near).
+    geometry::PolylineProjection first_projection(const Eigen::Vector2d& ground_position) const;
 
     Route route_;
     GroundFrame frame_;

@@ -132,6 +132,25 @@ TEST(Guide, WithoutATrustedPoseItSaysNothingAboutTheRoute) {
     EXPECT_EQ(g.next_step, guidance::NextStep::unknown);
 }
 
+// A loop ends where it began. The first fix at the start lies as near the route's last metres as its
+// first ones (here nearer, by drift); guidance must start at the start, not say "arrived" or send
+// the user along the end's direction.
+TEST(Guide, TheFirstFixOnALoopIsAtTheStartNotTheEnd) {
+    guidance::Guide guide(
+        guidance::Route({{0, 0}, {0, 2}, {0, 4}, {2, 4}, {4, 4}, {4, 2}, {4, 0}, {2, 0}, {0.05, 0}}),
+        guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));  // along the first leg
+    pose.translation() = Eigen::Vector3d(0.04, 1.6, 0.0);
+    const auto g = guide.update(pose, guidance::PoseQuality::trusted);
+    EXPECT_LT(g.route_s, 0.5);
+    EXPECT_FALSE(g.arrived);
+    EXPECT_EQ(g.next_step, guidance::NextStep::straight);
+    // Walking on, the progress stays on the first leg.
+    pose.translation() = Eigen::Vector3d(0.0, 1.6, 1.0);
+    EXPECT_NEAR(guide.update(pose, guidance::PoseQuality::trusted).route_s, 1.0, 0.2);
+}
+
 TEST(Guide, SidesFollowTheGroundConvention) {
     // Route along +z from the origin. A camera at x = -1 (its right, facing +z) is right of the route.
     guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}), guidance::GroundFrame::world_y_up());
