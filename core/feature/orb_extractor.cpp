@@ -208,6 +208,16 @@ void OrbExtractor::detect_level(int level, std::vector<cv::KeyPoint>& kps) const
     keep_spread(kps, per_level_[static_cast<std::size_t>(level)], img.size());
 }
 
+cv::Point2f OrbExtractor::to_full_image(cv::Point2f p, int level) const {
+    const cv::Mat& full = pyramid_[0];
+    const cv::Mat& img = pyramid_.at(static_cast<std::size_t>(level));
+    if (level == 0 || img.empty())
+        return p;
+    const float rx = static_cast<float>(full.cols) / static_cast<float>(img.cols);
+    const float ry = static_cast<float>(full.rows) / static_cast<float>(img.rows);
+    return {(p.x + 0.5f) * rx - 0.5f, (p.y + 0.5f) * ry - 0.5f};
+}
+
 void OrbExtractor::extract(const cv::Mat& grey, Features& out) {
     CV_Assert(grey.type() == CV_8UC1);
     out.keypoints.clear();
@@ -240,7 +250,7 @@ void OrbExtractor::extract(const cv::Mat& grey, Features& out) {
             k.angle = orientation(img, k.pt, disk_extent_);
             k.octave = l;
             const Descriptor d = describe(blurred_[static_cast<std::size_t>(l)], k.pt, k.angle);
-            k.pt *= scale;  // to level-0 coordinates
+            k.pt = to_full_image(k.pt, l);
             k.size = 31.f * scale;
             out.keypoints.push_back(k);
             out.descriptors.push_back(d);

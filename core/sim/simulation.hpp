@@ -29,7 +29,10 @@ struct SimCamera {
     double fx = 525, fy = 525;
     double fps = 30;
     camera::Distortion distortion;  // optional radial distortion (k1, k2)
-    int supersampling = 1;          // colour drawn at this many times the resolution (see Renderer)
+    // Colour drawn at this many times the resolution and averaged down (see Renderer), as a sensor
+    // integrates light over its pixels. At 1 the renderer's mip filter alone moves corners on
+    // slanted walls and floor inward by 0.1-0.2 px, and a map shrinks as the walk goes forward.
+    int supersampling = 2;
 
     camera::PinholeCamera pinhole() const;
 };

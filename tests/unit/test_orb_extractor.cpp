@@ -1,5 +1,6 @@
 // ORB extraction: the number of features asked for, spread over the whole image (not clustered
 // where the texture is strongest), and descriptors that survive an in-plane rotation.
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -58,6 +59,49 @@ TEST(OrbExtractor, GivesTheAskedNumberSpreadOverTheImage) {
     for (int l : per_level)
         EXPECT_GT(l, 0);
     EXPECT_GT(per_level[0], per_level[7]);
+}
+
+// A smooth bright blob centred at a sub-pixel place: its centroid on every pyramid level, taken
+// back to the full image, must land where the blob is. ORB-SLAM's x * 1.2^level misses by about a
+// pixel on the top levels (the rounded level sizes, and resize's pixel-centre convention).
+TEST(OrbExtractor, LevelPointsMapBackToTheirPlaceInTheFullImage) {
+    const double sigma = 12;
+    for (const cv::Point2d centre :
+         {cv::Point2d(100.3, 90.7), cv::Point2d(540.6, 390.2), cv::Point2d(320.1, 240.4)}) {
+        cv::Mat img(480, 640, CV_8U);
+        for (int y = 0; y < img.rows; ++y)
+            for (int x = 0; x < img.cols; ++x) {
+                const double r2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
+                img.at<std::uint8_t>(y, x) =
+                    cv::saturate_cast<std::uint8_t>(20 + 220 * std::exp(-r2 / (2 * sigma * sigma)));
+            }
+        feature::OrbExtractor extractor(camera::OrbSettings{}, kCamera);
+        feature::Features f;
+        extractor.extract(img, f);
+        for (int l = 0; l < extractor.levels(); ++l) {
+            const cv::Mat& level = extractor.level_image(l);
+            ASSERT_FALSE(level.empty()) << "level " << l;
+            // Centroid of the blob above the background, within 3 sigma of where it should be.
+            const double scale = static_cast<double>(img.cols) / level.cols;
+            const double reach = 3 * sigma / scale;
+            const cv::Point2d guess(centre.x / scale, centre.y / scale);
+            double sw = 0, sx = 0, sy = 0;
+            for (int y = std::max(0, static_cast<int>(guess.y - reach));
+                 y <= std::min(level.rows - 1, static_cast<int>(guess.y + reach)); ++y)
+                for (int x = std::max(0, static_cast<int>(guess.x - reach));
+                     x <= std::min(level.cols - 1, static_cast<int>(guess.x + reach)); ++x) {
+                    const double w = std::max(0.0, level.at<std::uint8_t>(y, x) - 20.0);
+                    sw += w;
+                    sx += w * x;
+                    sy += w * y;
+                }
+            ASSERT_GT(sw, 0);
+            const cv::Point2f back = extractor.to_full_image(
+                cv::Point2f(static_cast<float>(sx / sw), static_cast<float>(sy / sw)), l);
+            EXPECT_NEAR(back.x, centre.x, 0.1) << "level " << l << " blob at " << centre;
+            EXPECT_NEAR(back.y, centre.y, 0.1) << "level " << l << " blob at " << centre;
+        }
+    }
 }
 
 struct RotationCase {

@@ -38,7 +38,7 @@ struct EvalRoutesArgs {
     std::string textures, traj_dir;
     bool no_photos = false, threaded = false, truth_check = false;
     int features = 0;  // 0: the camera default (2000)
-    int supersampling = 1;
+    int supersampling = sim::SimCamera{}.supersampling;
 };
 
 struct RunResult {
@@ -251,8 +251,9 @@ void add_eval_routes(CLI::App* eval) {
     cmd->add_flag("--truth-check", a->truth_check,
                   "also measure each map's observations against the scene's truth, and the drift of an "
                   "adjustment started from the truth (see tools/cli/truth_check.hpp)");
-    cmd->add_option("--supersampling", a->supersampling,
-                    "render the colour at N times the resolution and average it down (default 1)")
+    cmd->add_option(
+           "--supersampling", a->supersampling,
+           "render the colour at N times the resolution and average it down (default 2, as blindnav sim)")
         ->check(CLI::Range(1, 4));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
