@@ -24,6 +24,16 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
     grid_ = feature::FeatureGrid(features_, width, height);
 }
 
+void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::Vector2d>>& moves) {
+    if (moves.empty())
+        return;
+    for (const auto& [i, px] : moves) {
+        features_.undistorted.at(i) = px;
+        features_.keypoints.at(i).pt = cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y()));
+    }
+    grid_ = feature::FeatureGrid(features_, width_, height_);
+}
+
 void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
     feature::Features kept;
     std::vector<PointId> points;

@@ -3,9 +3,11 @@
 // feature, and its covisibility (how many points it shares with each other keyframe).
 
 #include <map>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
 
 #include "core/common/timestamp.hpp"
 #include "core/data/ids.hpp"
@@ -42,6 +44,15 @@ class Keyframe {
     std::vector<KeyframeId> best_covisible(std::size_t n, int min_weight = 1) const;
     void set_covisibility(std::map<KeyframeId, int> weights) { covisibility_ = std::move(weights); }
 
+    // The image pyramid the features were found in, kept while the local mapper may align later
+    // observations to this view (see slam::ObservationAligner); released after, never saved.
+    using Pyramid = std::shared_ptr<const std::vector<cv::Mat>>;
+    const Pyramid& pyramid() const { return pyramid_; }
+    void set_pyramid(Pyramid pyramid) { pyramid_ = std::move(pyramid); }
+    // Moves features to refined positions; the grid is rebuilt. For a camera without distortion only,
+    // where a keypoint and its undistorted position are the same pixel.
+    void refine_positions(const std::vector<std::pair<std::size_t, Eigen::Vector2d>>& moves);
+
     // Keeps only the features at `keep` (ascending), with their point links; the grid is rebuilt.
     // The map renumbers the points' observations (Map::drop_unmatched_features).
     void retain_features(const std::vector<std::size_t>& keep);
@@ -58,6 +69,7 @@ class Keyframe {
     Eigen::Isometry3d world_to_camera_;
     std::vector<PointId> points_;
     std::map<KeyframeId, int> covisibility_;
+    Pyramid pyramid_;
     int width_, height_;
     bool bad_ = false;
 };

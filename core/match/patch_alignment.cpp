@@ -73,7 +73,9 @@ PatchAlignment align_patch(const cv::Mat& reference, const Eigen::Vector2d& refe
     std::array<double, kCount> tmpl{}, gx{}, gy{};
     for (int j = 0; j < kN; ++j) {
         for (int i = 0; i < kN; ++i) {
-            auto w = [&](int di, int dj) { return warped[static_cast<std::size_t>((j + 1 + dj) * kB + i + 1 + di)]; };
+            auto w = [&](int di, int dj) {
+                return warped[static_cast<std::size_t>((j + 1 + dj) * kB + i + 1 + di)];
+            };
             const auto k = static_cast<std::size_t>(j * kN + i);
             tmpl[k] = w(0, 0);
             gx[k] = 0.5 * (w(1, 0) - w(-1, 0));

@@ -8,6 +8,7 @@
 
 #include "core/common/timestamp.hpp"
 #include "core/data/ids.hpp"
+#include "core/data/keyframe.hpp"
 #include "core/feature/feature_grid.hpp"
 #include "core/feature/features.hpp"
 
@@ -20,6 +21,7 @@ struct Frame {
     feature::FeatureGrid grid;
     Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();
     std::vector<data::PointId> points;  // per feature, kNone when unmatched
+    data::Keyframe::Pyramid pyramid;    // the levels the features came from (recording only)
 
     void reset_matches() { points.assign(features.size(), data::kNone); }
     int matched() const;

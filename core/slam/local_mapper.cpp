@@ -29,7 +29,8 @@ constexpr std::size_t kLocalWindow = 12;
 
 }  // namespace
 
-LocalMapper::LocalMapper(const SlamContext& context, data::Map& map) : ctx_(context), map_(map) {}
+LocalMapper::LocalMapper(const SlamContext& context, data::Map& map, bool align_observations)
+    : ctx_(context), map_(map), align_(align_observations), aligner_(context) {}
 
 void LocalMapper::process(data::KeyframeId id) {
     interrupt_.store(false);
@@ -55,6 +56,8 @@ void LocalMapper::process(data::KeyframeId id) {
     const auto t1 = clock::now();
     fuse_duplicates(id);
     map_.update_covisibility(id);
+    if (align_)
+        aligner_.align(map_, id, kf->best_covisible(kLocalWindow));
     const auto t2 = clock::now();
     // Local bundle adjustment. The solve runs without the map lock, so that tracking goes on; the
     // result is written back under it (points and keyframes culled meanwhile are skipped).

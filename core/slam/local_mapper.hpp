@@ -8,6 +8,7 @@
 
 #include "core/data/map.hpp"
 #include "core/slam/map_maintenance.hpp"
+#include "core/slam/observation_aligner.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -24,7 +25,9 @@ struct LocalMapperStats {
 
 class LocalMapper {
   public:
-    LocalMapper(const SlamContext& context, data::Map& map);
+    // With `align_observations`, keyframe observations are aligned to earlier views before each
+    // local adjustment (keyframes must carry their pyramids; see ObservationAligner).
+    LocalMapper(const SlamContext& context, data::Map& map, bool align_observations = false);
 
     // Processes one keyframe (takes the map lock while it works, but not during the local bundle
     // adjustment's solve, so that tracking goes on beside it).
@@ -34,6 +37,9 @@ class LocalMapper {
     // ORB-SLAM does. Cleared when the next keyframe's processing starts.
     void interrupt() { interrupt_.store(true); }
     const LocalMapperStats& stats() const { return stats_; }
+    const AlignmentStats& alignment_stats() const { return aligner_.stats(); }
+    // Drops the views kept for alignment (the recording is over). The caller holds the map lock.
+    void release_views() { aligner_.release_all(map_); }
 
   private:
     void cull_recent_points(data::KeyframeId current);
@@ -44,6 +50,8 @@ class LocalMapper {
 
     const SlamContext& ctx_;
     data::Map& map_;
+    bool align_;
+    ObservationAligner aligner_;
     std::deque<data::PointId> recent_points_;
     LocalMapperStats stats_;
     std::atomic<bool> interrupt_{false};

@@ -16,9 +16,10 @@ camera::OrbSettings doubled(camera::OrbSettings s) {
 
 Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
     : options_(options),
+      aligning_(options.align_observations && settings.camera.distortion().is_zero()),
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
-      mapper_(ctx_, map_),
+      mapper_(ctx_, map_, aligning_),
       loop_closer_(ctx_, map_),
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
@@ -90,9 +91,11 @@ void Recorder::finish() {
         while (queued() > 0 || busy_.load())
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    if (options_.final_global_bundle_adjustment) {
+    {
         auto lock = map_.lock();
-        global_bundle_adjustment(ctx_, map_, 20);
+        mapper_.release_views();
+        if (options_.final_global_bundle_adjustment)
+            global_bundle_adjustment(ctx_, map_, 20);
     }
 }
 
@@ -101,8 +104,16 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     Frame frame;
     frame.index = next_index_++;
     frame.stamp = stamp;
-    (tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_)
-        .extract(grey, frame.features);
+    feature::OrbExtractor& extractor =
+        tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_;
+    extractor.extract(grey, frame.features);
+    if (aligning_) {
+        // A copy: the extractor reuses its buffers for the next frame.
+        auto levels = std::make_shared<std::vector<cv::Mat>>();
+        for (int l = 0; l < extractor.levels(); ++l)
+            levels->push_back(extractor.level_image(l).clone());
+        frame.pyramid = std::move(levels);
+    }
     index_features(frame, ctx_.width, ctx_.height);
     const auto extracted = std::chrono::steady_clock::now();
     std::unique_lock tracking(tracking_mutex_);

@@ -32,6 +32,10 @@ struct RecorderOptions {
     // Closes a loop when the walk comes back to a mapped place with a view it had (a helper
     // recording a loop walks on past the start; see LoopCloser).
     bool loop_closing = true;
+    // Aligns keyframe observations to earlier views of their points (ObservationAligner): on the
+    // synthetic turning routes it halves the drift. Needs a camera without distortion (keypoints
+    // and image pixels must be the same); ignored otherwise.
+    bool align_observations = true;
 };
 
 struct FrameRecord {
@@ -63,6 +67,7 @@ class Recorder {
     data::Map& map() { return map_; }
     const std::vector<FrameRecord>& frames() const { return frames_; }
     const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
+    const AlignmentStats& alignment_stats() const { return mapper_.alignment_stats(); }
     int loops() const { return loops_.load(); }
     const SlamContext& context() const { return ctx_; }
     // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.
@@ -77,6 +82,7 @@ class Recorder {
 
     SlamContext ctx_;
     RecorderOptions options_;
+    bool aligning_;  // options_.align_observations, for a camera without distortion
     data::Map map_;
     feature::OrbExtractor extractor_;
     feature::OrbExtractor init_extractor_;  // twice the features, until the map exists (as ORB-SLAM)

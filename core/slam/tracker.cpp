@@ -298,6 +298,7 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
     data::Keyframe& kf = map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera,
                                            ctx_.width, ctx_.height);
+    kf.set_pyramid(frame.pyramid);
     for (std::size_t i = 0; i < frame.points.size(); ++i) {
         if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr)
             map_.associate(kf.id(), i, frame.points[i]);

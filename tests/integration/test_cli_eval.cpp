@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -114,15 +115,15 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_GT(j.at("scale_spread_percent").get<double>(), 0.0);
         EXPECT_LT(j.at("scale_spread_percent").get<double>(), 2.0);
         shares.push_back(j.at("ate_percent").get<double>());
-        // Against the scene's truth: a FAST corner is found to the pixel on its level, so the
-        // median observation error (two observations' and the depth lookup's) is about a pixel on
-        // level 0 and grows with the level. Poses or points off by one frame would put it at
-        // several pixels; a check that compared the map with itself, at zero.
+        // Against the scene's truth: observations aligned to earlier views agree to a few tenths of
+        // a pixel on level 0 (about a pixel where the detector left them), more on the higher
+        // levels. Poses or points off by one frame would put it at several pixels; a check that
+        // compared the map with itself, at zero.
         const auto& t = j.at("truth_check");
         const auto levels = t.at("median_error_px").get<std::vector<double>>();
         ASSERT_EQ(levels.size(), 8u);
-        EXPECT_GT(levels[0], 0.3);
-        EXPECT_LT(levels[0], 2.0);
+        EXPECT_GT(levels[0], 0.05);
+        EXPECT_LT(levels[0], 1.0);
         EXPECT_GT(levels[7], levels[0]);
         EXPECT_GT(t.at("share_beyond_3_sigma").get<double>(), 0.0);
         EXPECT_LT(t.at("share_beyond_3_sigma").get<double>(), 0.2);
@@ -147,6 +148,45 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
     EXPECT_NEAR(summary.at("routes").at("straight").at("max_ate_percent").get<double>(),
                 std::max(shares[0], shares[1]), 1e-12);
     EXPECT_NEAR(summary.at("median_ate_percent").get<double>(), 0.5 * (shares[0] + shares[1]), 1e-12);
+}
+
+// One run's JSON line and the summary line of `eval routes`.
+std::pair<nlohmann::json, nlohmann::json> single_run(const std::string& args) {
+    const auto r = test::run_command(kExe + " eval routes " + args);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    nlohmann::json run, summary;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.empty() || line.front() != '{')
+            continue;
+        const auto j = nlohmann::json::parse(line);
+        (j.at("type") == "run" ? run : summary) = j;
+    }
+    return {run, summary};
+}
+
+// What aligning keyframe observations to earlier views (slam::ObservationAligner) does, against
+// the scene's truth: the same walk recorded with and without it.
+TEST(CliEvalRoutes, AlignedObservationsAgreeBetterWithTheTruth) {
+    const std::string walk = "--routes straight --seeds 4 --no-photos --truth-check";
+    const auto [aligned, aligned_summary] = single_run(walk);
+    const auto [plain, plain_summary] = single_run(walk + " --no-align");
+    ASSERT_TRUE(aligned.contains("truth_check"));
+    ASSERT_TRUE(plain.contains("truth_check"));
+    EXPECT_EQ(aligned_summary.at("aligned_observations"), true);
+    EXPECT_EQ(plain_summary.at("aligned_observations"), false);
+    const auto with = aligned.at("truth_check").at("median_error_px").get<std::vector<double>>();
+    const auto without = plain.at("truth_check").at("median_error_px").get<std::vector<double>>();
+    ASSERT_EQ(with.size(), 8u);
+    ASSERT_EQ(without.size(), 8u);
+    std::cerr << "level 0 / 3 / 7 median error, aligned: " << with[0] << " / " << with[3] << " / " << with[7]
+              << " px; as detected: " << without[0] << " / " << without[3] << " / " << without[7] << " px\n";
+    // Measured: 0.20 / 0.57 / 2.08 px against 0.81 / 1.24 / 2.89 px (procedural textures).
+    EXPECT_LT(with[0], 0.6 * without[0]);
+    EXPECT_LT(with[3], 0.6 * without[3]);
+    EXPECT_LT(with[7], without[7]);
+    EXPECT_LE(aligned.at("truth_check").at("share_beyond_3_sigma").get<double>(),
+              plain.at("truth_check").at("share_beyond_3_sigma").get<double>());
 }
 
 TEST(CliEvalRoutes, AnUnknownRouteIsRefusedByName) {

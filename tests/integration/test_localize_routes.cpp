@@ -28,11 +28,12 @@ struct RouteCase {
 class LocalizeRoute : public ::testing::TestWithParam<RouteCase> {};
 INSTANTIATE_TEST_SUITE_P(Routes, LocalizeRoute,
                          // The bars are 3 cm median and 10 cm p95. The positions are compared in the
-                         // ground-truth frame, so the map's own distortion counts: U (map ATE ~4.5 cm) and
-                         // the square loop (not closed, map ATE ~5.7 cm) miss them (measured 4.7/9.0 and
-                         // 4.9/10.0 cm) and are held near there until the record-mode map improves.
+                         // ground-truth frame, so the map's own distortion counts. U meets them since
+                         // observations are aligned (measured 1.4/2.9 cm, 4.7/9.0 before); the square
+                         // loop (not closed, map ATE 4.5 cm) misses the median (3.1/8.9 cm) and is held
+                         // at 5/12 cm until the record-mode map improves.
                          ::testing::Values(RouteCase{"straight", 0.03, 0.10}, RouteCase{"L", 0.03, 0.10},
-                                           RouteCase{"U", 0.06, 0.15}, RouteCase{"square", 0.07, 0.15},
+                                           RouteCase{"U", 0.03, 0.10}, RouteCase{"square", 0.05, 0.12},
                                            RouteCase{"zigzag", 0.03, 0.10}),
                          [](const auto& info) { return std::string(info.param.route); });
 

@@ -101,9 +101,10 @@ struct RouteBar {
 class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 
 // The bar is 0.15 % of the route length. Over seeds 1-6 (`blindnav eval routes`, supersampled
-// scenes, 2026-12-17) straight (median 0.044 %, worst 0.060 %) and zigzag (0.064 %, 0.100 %) meet it;
-// L (0.160 %, 0.224 %), U (0.41 %, 0.55 %) and the square loop (0.29 %, 0.38 %) do not. Seed 3, here,
-// measures L 0.165 %, U 0.44 %, square 0.38 %: they are held at 0.25 %, 0.75 % and 0.6 % so that they
+// scenes, observations aligned to earlier views, 2026-12-17) straight (median 0.039 %, worst 0.050 %)
+// and zigzag (0.056 %, 0.094 %) meet it; L (0.156 %, 0.250 %), U (0.29 %, 0.50 %) and the square
+// loop (0.147 %, 0.296 %) do not on every seed. Seed 3, here, measures L 0.162 %, U 0.144 %, square
+// 0.296 %: they are held at 0.25 %, 0.75 % and 0.6 % so that they
 // cannot get worse unnoticed. The square cannot be closed as rendered: its walk ends where it began
 // but facing 90 degrees away, so no view of the end shares anything with the start (measured: 60-70
 // descriptor pairs, none geometrically consistent).
@@ -198,9 +199,8 @@ TEST(SlamRecord, ASquareWalkedPastItsStartIsClosed) {
     EXPECT_EQ(open->loops(), 0);
     EXPECT_GE(static_cast<double>(with.tracked_after_init),
               0.98 * static_cast<double>(with.frames_after_init));
-    // Measured 0.16 % closed (0.38 % open); 0.12 % before the scenes were supersampled. The issue's
-    // bar is 0.15 %: held at 0.25 %.
-    EXPECT_LE(with.ate_rmse / with.length_m, 0.0025);
+    // Measured 0.09 % closed (0.30 % open); 0.16 % before observations were aligned.
+    EXPECT_LE(with.ate_rmse / with.length_m, 0.0015);
     EXPECT_LT(with.ate_rmse, without.ate_rmse);
     EXPECT_LE(closed_gap, 0.02);
 }
@@ -230,10 +230,10 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
     // Mapping now runs beside tracking (the local adjustment's solve releases the map, and is cut
     // short when the tracker wants a keyframe), so that recording keeps up with 30 fps. Threaded,
-    // keyframes come only when mapping is idle (34-43 here against 57 sequential), and L measured
-    // 15-38 mm (0.14-0.36 %) over runs alone and beside other tests; sequential L from the PNG files
-    // of `blindnav sim` measures 22 mm too, so the 7.6 mm of the in-memory sequential run is the
-    // good side of a sensitive route. Held at 0.5 % (the bar is 0.15 %: not met threaded).
+    // keyframes come only when mapping is idle (43-48 here against 49-57 sequential). L measured
+    // 15-38 mm (0.14-0.36 %) before observations were aligned, 12 mm (0.11 %) since; over seeds 1-3
+    // the first version of the alignment gave threaded L a median of 0.12 % (worst 0.29 %). Held at
+    // 0.5 % (the bar is 0.15 %, not met on every seed).
     EXPECT_LE(r.ate_rmse / r.length_m, 0.005);
 }
 

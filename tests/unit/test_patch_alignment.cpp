@@ -38,7 +38,8 @@ struct Outcome {
     int aligned = 0, mismatch = 0, not_applicable = 0;
 };
 
-Outcome align_grid(const cv::Mat& ref, const cv::Mat& cur, const cv::Matx23d& m, const Eigen::Vector2d& start_offset) {
+Outcome align_grid(const cv::Mat& ref, const cv::Mat& cur, const cv::Matx23d& m,
+                   const Eigen::Vector2d& start_offset) {
     Outcome o;
     const Eigen::Matrix2d a{{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}};
     for (int y = 60; y <= 180; y += 10) {
@@ -76,8 +77,8 @@ TEST(PatchAlignment, RecoversASubPixelShiftUnderAnExposureChange) {
     EXPECT_LT(o.errors[o.errors.size() / 2], 0.05);
     // Bilinear sampling of an 8-bit image: a few hundredths typically, the worst of 169 under 0.2.
     EXPECT_LT(o.errors.back(), 0.2);
-    std::cerr << "shift: " << o.aligned << "/" << total << " aligned, error median " << o.errors[o.errors.size() / 2]
-              << " px, worst " << o.errors.back() << " px\n";
+    std::cerr << "shift: " << o.aligned << "/" << total << " aligned, error median "
+              << o.errors[o.errors.size() / 2] << " px, worst " << o.errors.back() << " px\n";
 }
 
 TEST(PatchAlignment, FollowsTheGivenWarpForARotationAndAScaleChange) {
@@ -91,19 +92,20 @@ TEST(PatchAlignment, FollowsTheGivenWarpForARotationAndAScaleChange) {
     ASSERT_FALSE(o.errors.empty());
     EXPECT_LT(o.errors[o.errors.size() / 2], 0.1);
     EXPECT_LT(o.errors.back(), 0.3);
-    std::cerr << "rotation and scale: " << o.aligned << " aligned, error median " << o.errors[o.errors.size() / 2]
-              << " px, worst " << o.errors.back() << " px\n";
+    std::cerr << "rotation and scale: " << o.aligned << " aligned, error median "
+              << o.errors[o.errors.size() / 2] << " px, worst " << o.errors.back() << " px\n";
     // Without the warp the same patches are not aligned as well: the warp is what makes it work.
     int worse = 0, compared = 0;
     for (int y = 80; y <= 160; y += 20) {
         for (int x = 80; x <= 160; x += 20) {
             const Eigen::Vector2d r(x, y);
-            const Eigen::Vector2d truth(m(0, 0) * x + m(0, 1) * y + m(0, 2), m(1, 0) * x + m(1, 1) * y + m(1, 2));
+            const Eigen::Vector2d truth(m(0, 0) * x + m(0, 1) * y + m(0, 2),
+                                        m(1, 0) * x + m(1, 1) * y + m(1, 2));
             Eigen::Vector2d with = truth + Eigen::Vector2d(-0.8, 0.6), without = with;
             const Eigen::Matrix2d a{{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}};
             const bool ok_with = match::align_patch(ref, r, a, cur, with) == match::PatchAlignment::aligned;
-            const bool ok_without =
-                match::align_patch(ref, r, Eigen::Matrix2d::Identity(), cur, without) == match::PatchAlignment::aligned;
+            const bool ok_without = match::align_patch(ref, r, Eigen::Matrix2d::Identity(), cur, without) ==
+                                    match::PatchAlignment::aligned;
             if (!ok_with)
                 continue;
             ++compared;

@@ -36,7 +36,7 @@ struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::string textures, traj_dir;
-    bool no_photos = false, threaded = false, truth_check = false;
+    bool no_photos = false, threaded = false, truth_check = false, no_align = false;
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
 };
@@ -95,7 +95,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     settings.camera = simulation.camera().pinhole();
     if (a.features > 0)
         settings.orb.n_features = a.features;
-    slam::Recorder recorder(settings, {.sequential = !a.threaded});
+    slam::Recorder recorder(settings, {.sequential = !a.threaded, .align_observations = !a.no_align});
     RunResult r;
     r.route = route;
     r.seed = seed;
@@ -212,6 +212,7 @@ void run(const EvalRoutesArgs& a) {
     nlohmann::ordered_json summary{{"type", "summary"},
                                    {"seeds", a.seeds},
                                    {"threaded", a.threaded},
+                                   {"aligned_observations", !a.no_align},
                                    {"supersampling", a.supersampling},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
@@ -246,6 +247,9 @@ void add_eval_routes(CLI::App* eval) {
     cmd->add_option("--traj-dir", a->traj_dir,
                     "write each run's estimate and truth here (TUM: ROUTE_seedN_est.txt, _truth.txt)")
         ->check(CLI::ExistingDirectory);
+    cmd->add_flag("--no-align", a->no_align,
+                  "keep keyframe observations where the detector put them (to measure what aligning "
+                  "them to earlier views gives)");
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
     cmd->add_flag("--truth-check", a->truth_check,

@@ -1,0 +1,129 @@
+#include "core/slam/observation_aligner.hpp"
+
+#include "core/match/patch_alignment.hpp"
+
+namespace blindnav::slam {
+namespace {
+
+// Level pixel from full-image pixel and back, as cv::resize maps pixel centres (see
+// OrbExtractor::to_full_image).
+Eigen::Vector2d to_level(const Eigen::Vector2d& p, const cv::Mat& full, const cv::Mat& level) {
+    const double rx = static_cast<double>(full.cols) / level.cols, ry = static_cast<double>(full.rows) / level.rows;
+    return {(p.x() + 0.5) / rx - 0.5, (p.y() + 0.5) / ry - 0.5};
+}
+Eigen::Vector2d to_full(const Eigen::Vector2d& p, const cv::Mat& full, const cv::Mat& level) {
+    const double rx = static_cast<double>(full.cols) / level.cols, ry = static_cast<double>(full.rows) / level.rows;
+    return {(p.x() + 0.5) * rx - 0.5, (p.y() + 0.5) * ry - 0.5};
+}
+
+}  // namespace
+
+ObservationAligner::ObservationAligner(const SlamContext& context, std::size_t window)
+    : ctx_(context), window_(window) {}
+
+void ObservationAligner::align(data::Map& map, data::KeyframeId current,
+                               const std::vector<data::KeyframeId>& keyframes) {
+    const data::KeyframeId oldest = current - static_cast<data::KeyframeId>(window_);
+    release_old(map, oldest);
+    std::vector<data::KeyframeId> all{current};
+    all.insert(all.end(), keyframes.begin(), keyframes.end());
+    for (data::KeyframeId id : all) {
+        data::Keyframe* kf = map.keyframe(id);
+        if (kf != nullptr && !kf->bad() && kf->pyramid() && id >= oldest)
+            align_keyframe(map, *kf, oldest);
+    }
+}
+
+void ObservationAligner::release_old(data::Map& map, data::KeyframeId oldest) {
+    for (data::KeyframeId id : map.keyframes_in_order()) {
+        if (data::Keyframe* kf = map.keyframe(id); id < oldest && kf != nullptr)
+            kf->set_pyramid(nullptr);
+    }
+    // Nothing older is looked at again: forget what was tried there.
+    tried_.erase(tried_.begin(), tried_.lower_bound({oldest, 0}));
+    aligned_.erase(aligned_.begin(), aligned_.lower_bound({oldest, 0}));
+}
+
+void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data::KeyframeId oldest) {
+    const camera::PinholeCamera& cam = ctx_.camera;
+    const std::vector<cv::Mat>& levels = *kf.pyramid();
+    const cv::Mat& full = levels.front();
+    std::vector<std::pair<std::size_t, Eigen::Vector2d>> moves;
+    for (std::size_t i = 0; i < kf.points().size(); ++i) {
+        const data::MapPoint* point = map.point(kf.point(i));
+        if (point == nullptr || point->bad() || !tried_.insert({kf.id(), i}).second)
+            continue;
+        // The reference: among the point's first view and the views aligned already, within the
+        // window, the one that saw it from the most alike direction.
+        const data::KeyframeId first = point->observations().begin()->first;  // ids grow with time
+        const Eigen::Vector3d direction = (point->position() - kf.centre()).normalized();
+        const data::Keyframe* ref = nullptr;
+        std::size_t ref_feature = 0;
+        double best = -2;
+        for (const auto& [okf, feature] : point->observations()) {
+            const auto f = static_cast<std::size_t>(feature);
+            if (okf == kf.id() || okf < oldest || (okf != first && aligned_.count({okf, f}) == 0))
+                continue;
+            const data::Keyframe* other = map.keyframe(okf);
+            if (other == nullptr || other->bad() || !other->pyramid())
+                continue;
+            const double alike = direction.dot((point->position() - other->centre()).normalized());
+            if (alike > best) {
+                best = alike;
+                ref = other;
+                ref_feature = f;
+            }
+        }
+        if (ref == nullptr)
+            continue;
+        const Eigen::Vector3d in_ref = ref->world_to_camera() * point->position();
+        if (in_ref.z() <= 0)
+            continue;
+        // The warp: the reference pixel's neighbourhood on a plane facing the reference camera at
+        // the point's depth, seen from this keyframe.
+        const Eigen::Isometry3d ref_to_cur = kf.world_to_camera() * ref->world_to_camera().inverse();
+        const auto to_current = [&](const Eigen::Vector2d& u) {
+            const Eigen::Vector3d x = ref_to_cur * Eigen::Vector3d((u.x() - cam.cx()) / cam.fx() * in_ref.z(),
+                                                                   (u.y() - cam.cy()) / cam.fy() * in_ref.z(),
+                                                                   in_ref.z());
+            return Eigen::Vector2d(cam.fx() * x.x() / x.z() + cam.cx(), cam.fy() * x.y() / x.z() + cam.cy());
+        };
+        const Eigen::Vector2d ref_px = ref->features().undistorted[ref_feature];
+        const Eigen::Vector2d centre = to_current(ref_px);
+        constexpr double kStep = 2.0;  // pixels, finite difference
+        Eigen::Matrix2d full_affine;
+        full_affine.col(0) = (to_current(ref_px + Eigen::Vector2d(kStep, 0)) - centre) / kStep;
+        full_affine.col(1) = (to_current(ref_px + Eigen::Vector2d(0, kStep)) - centre) / kStep;
+        const auto ref_level = static_cast<std::size_t>(ref->features().keypoints[ref_feature].octave);
+        const auto cur_level = static_cast<std::size_t>(kf.features().keypoints[i].octave);
+        const cv::Mat& ref_img = ref->pyramid()->at(ref_level);
+        const cv::Mat& cur_img = levels.at(cur_level);
+        if (ref_img.empty() || cur_img.empty())
+            continue;
+        // In level pixels: reference level -> full image -> current level.
+        const Eigen::Matrix2d to_ref_full = Eigen::Vector2d(static_cast<double>(full.cols) / ref_img.cols,
+                                                            static_cast<double>(full.rows) / ref_img.rows)
+                                                .asDiagonal();
+        const Eigen::Matrix2d to_cur_level = Eigen::Vector2d(static_cast<double>(cur_img.cols) / full.cols,
+                                                             static_cast<double>(cur_img.rows) / full.rows)
+                                                 .asDiagonal();
+        const Eigen::Matrix2d affine = to_cur_level * full_affine * to_ref_full;
+        Eigen::Vector2d cur_px = to_level(kf.features().undistorted[i], full, cur_img);
+        ++stats_.tried;
+        switch (match::align_patch(ref_img, to_level(ref_px, full, ref_img), affine, cur_img, cur_px)) {
+            case match::PatchAlignment::aligned:
+                ++stats_.aligned;
+                aligned_.insert({kf.id(), i});
+                moves.emplace_back(i, to_full(cur_px, full, cur_img));
+                break;
+            case match::PatchAlignment::mismatch:
+                ++stats_.mismatched;  // kept as it is: on real roads a wrong warp, not a wrong match
+                break;
+            case match::PatchAlignment::not_applicable:
+                break;
+        }
+    }
+    kf.refine_positions(moves);
+}
+
+}  // namespace blindnav::slam
