@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/feature/brief_pattern.hpp"
+#include "core/feature/pyramid_coordinates.hpp"
 
 namespace blindnav::feature {
 namespace {
@@ -213,9 +214,8 @@ cv::Point2f OrbExtractor::to_full_image(cv::Point2f p, int level) const {
     const cv::Mat& img = pyramid_.at(static_cast<std::size_t>(level));
     if (level == 0 || img.empty())
         return p;
-    const float rx = static_cast<float>(full.cols) / static_cast<float>(img.cols);
-    const float ry = static_cast<float>(full.rows) / static_cast<float>(img.rows);
-    return {(p.x + 0.5f) * rx - 0.5f, (p.y + 0.5f) * ry - 0.5f};
+    const Eigen::Vector2d q = level_to_full({p.x, p.y}, full.size(), img.size());
+    return {static_cast<float>(q.x()), static_cast<float>(q.y())};
 }
 
 void OrbExtractor::extract(const cv::Mat& grey, Features& out) {

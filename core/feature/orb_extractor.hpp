@@ -29,9 +29,7 @@ class OrbExtractor {
 
     // The last extracted image's pyramid level (empty when the level was too small to use).
     const cv::Mat& level_image(int level) const { return pyramid_.at(static_cast<std::size_t>(level)); }
-    // A point of a level image in full-image pixels. The pyramid is made by cv::resize, which maps
-    // pixel centres, (x + 0.5) * ratio - 0.5, with the ratio of the rounded sizes (640 / 179, not
-    // 1.2^7): ORB-SLAM's x * 1.2^level puts level-7 corners up to 1.3 px off, up and to the left.
+    // A point of a level image in full-image pixels (see pyramid_coordinates.hpp).
     cv::Point2f to_full_image(cv::Point2f level_point, int level) const;
 
   private:

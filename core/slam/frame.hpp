@@ -21,11 +21,17 @@ struct Frame {
     feature::FeatureGrid grid;
     Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();
     std::vector<data::PointId> points;  // per feature, kNone when unmatched
-    data::Keyframe::Pyramid pyramid;    // the levels the features came from (recording only)
+    // The levels the features came from (recording only). Shallow: they share the extractor's
+    // buffers and the caller's image, so they hold only while this frame is tracked; whatever keeps
+    // the view longer (a keyframe, the initialization's reference) takes kept_pyramid().
+    data::Keyframe::Pyramid pyramid;
 
     void reset_matches() { points.assign(features.size(), data::kNone); }
     int matched() const;
 };
+
+// A deep copy of the frame's pyramid, or null without one.
+data::Keyframe::Pyramid kept_pyramid(const Frame& frame);
 
 // Builds the grid over the features (call once the features are set).
 void index_features(Frame& frame, int width, int height);

@@ -37,7 +37,6 @@ class LocalMapper {
     // ORB-SLAM does. Cleared when the next keyframe's processing starts.
     void interrupt() { interrupt_.store(true); }
     const LocalMapperStats& stats() const { return stats_; }
-    const AlignmentStats& alignment_stats() const { return aligner_.stats(); }
     // Drops the views kept for alignment (the recording is over). The caller holds the map lock.
     void release_views() { aligner_.release_all(map_); }
 

@@ -14,8 +14,8 @@ std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& 
                                           Eigen::Isometry3d::Identity(), ctx.width, ctx.height);
     data::Keyframe& k2 = map.add_keyframe(second.index, second.stamp, second.features,
                                           tv.camera2_from_camera1, ctx.width, ctx.height);
-    k1.set_pyramid(first.pyramid);
-    k2.set_pyramid(second.pyramid);
+    k1.set_pyramid(first.pyramid);  // the initialization's reference keeps its own copy
+    k2.set_pyramid(kept_pyramid(second));
     for (std::size_t i = 0; i < tv.points.size(); ++i) {
         data::MapPoint& p = map.add_point(tv.points[i], k1.id());
         map.associate(k1.id(), static_cast<std::size_t>(tv.pairs[i].first), p.id());

@@ -1,23 +1,9 @@
 #include "core/slam/observation_aligner.hpp"
 
+#include "core/feature/pyramid_coordinates.hpp"
 #include "core/match/patch_alignment.hpp"
 
 namespace blindnav::slam {
-namespace {
-
-// Level pixel from full-image pixel and back, as cv::resize maps pixel centres (see
-// OrbExtractor::to_full_image).
-Eigen::Vector2d to_level(const Eigen::Vector2d& p, const cv::Mat& full, const cv::Mat& level) {
-    const double rx = static_cast<double>(full.cols) / level.cols, ry = static_cast<double>(full.rows) / level.rows;
-    return {(p.x() + 0.5) / rx - 0.5, (p.y() + 0.5) / ry - 0.5};
-}
-Eigen::Vector2d to_full(const Eigen::Vector2d& p, const cv::Mat& full, const cv::Mat& level) {
-    const double rx = static_cast<double>(full.cols) / level.cols, ry = static_cast<double>(full.rows) / level.rows;
-    return {(p.x() + 0.5) * rx - 0.5, (p.y() + 0.5) * ry - 0.5};
-}
-
-}  // namespace
-
 ObservationAligner::ObservationAligner(const SlamContext& context, std::size_t window)
     : ctx_(context), window_(window) {}
 
@@ -83,9 +69,9 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
         // the point's depth, seen from this keyframe.
         const Eigen::Isometry3d ref_to_cur = kf.world_to_camera() * ref->world_to_camera().inverse();
         const auto to_current = [&](const Eigen::Vector2d& u) {
-            const Eigen::Vector3d x = ref_to_cur * Eigen::Vector3d((u.x() - cam.cx()) / cam.fx() * in_ref.z(),
-                                                                   (u.y() - cam.cy()) / cam.fy() * in_ref.z(),
-                                                                   in_ref.z());
+            const Eigen::Vector3d x =
+                ref_to_cur * Eigen::Vector3d((u.x() - cam.cx()) / cam.fx() * in_ref.z(),
+                                             (u.y() - cam.cy()) / cam.fy() * in_ref.z(), in_ref.z());
             return Eigen::Vector2d(cam.fx() * x.x() / x.z() + cam.cx(), cam.fy() * x.y() / x.z() + cam.cy());
         };
         const Eigen::Vector2d ref_px = ref->features().undistorted[ref_feature];
@@ -101,26 +87,17 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
         if (ref_img.empty() || cur_img.empty())
             continue;
         // In level pixels: reference level -> full image -> current level.
-        const Eigen::Matrix2d to_ref_full = Eigen::Vector2d(static_cast<double>(full.cols) / ref_img.cols,
-                                                            static_cast<double>(full.rows) / ref_img.rows)
-                                                .asDiagonal();
-        const Eigen::Matrix2d to_cur_level = Eigen::Vector2d(static_cast<double>(cur_img.cols) / full.cols,
-                                                             static_cast<double>(cur_img.rows) / full.rows)
-                                                 .asDiagonal();
-        const Eigen::Matrix2d affine = to_cur_level * full_affine * to_ref_full;
-        Eigen::Vector2d cur_px = to_level(kf.features().undistorted[i], full, cur_img);
-        ++stats_.tried;
-        switch (match::align_patch(ref_img, to_level(ref_px, full, ref_img), affine, cur_img, cur_px)) {
-            case match::PatchAlignment::aligned:
-                ++stats_.aligned;
-                aligned_.insert({kf.id(), i});
-                moves.emplace_back(i, to_full(cur_px, full, cur_img));
-                break;
-            case match::PatchAlignment::mismatch:
-                ++stats_.mismatched;  // kept as it is: on real roads a wrong warp, not a wrong match
-                break;
-            case match::PatchAlignment::not_applicable:
-                break;
+        const cv::Size size = full.size();
+        const Eigen::Matrix2d affine =
+            feature::level_ratio(size, cur_img.size()).cwiseInverse().asDiagonal() * full_affine *
+            feature::level_ratio(size, ref_img.size()).asDiagonal();
+        Eigen::Vector2d cur_px = feature::full_to_level(kf.features().undistorted[i], size, cur_img.size());
+        // A mismatch keeps its detected position: on real roads it is more often a wrong warp (a
+        // surface far from facing the camera) than a wrong match.
+        if (match::align_patch(ref_img, feature::full_to_level(ref_px, size, ref_img.size()), affine, cur_img,
+                               cur_px) == match::PatchAlignment::aligned) {
+            aligned_.insert({kf.id(), i});
+            moves.emplace_back(i, feature::level_to_full(cur_px, size, cur_img.size()));
         }
     }
     kf.refine_positions(moves);

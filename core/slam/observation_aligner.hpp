@@ -21,10 +21,6 @@
 
 namespace blindnav::slam {
 
-struct AlignmentStats {
-    long tried = 0, aligned = 0, mismatched = 0;
-};
-
 class ObservationAligner {
   public:
     ObservationAligner(const SlamContext& context, std::size_t window = 20);
@@ -34,7 +30,6 @@ class ObservationAligner {
     void align(data::Map& map, data::KeyframeId current, const std::vector<data::KeyframeId>& keyframes);
     // Releases every pyramid (the recording is over).
     void release_all(data::Map& map) { release_old(map, std::numeric_limits<data::KeyframeId>::max()); }
-    const AlignmentStats& stats() const { return stats_; }
 
   private:
     void align_keyframe(data::Map& map, data::Keyframe& kf, data::KeyframeId oldest);
@@ -44,7 +39,6 @@ class ObservationAligner {
     std::size_t window_;
     std::set<std::pair<data::KeyframeId, std::size_t>> tried_;  // (keyframe, feature)
     std::set<std::pair<data::KeyframeId, std::size_t>> aligned_;
-    AlignmentStats stats_;
 };
 
 }  // namespace blindnav::slam

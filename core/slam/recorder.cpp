@@ -108,10 +108,10 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
         tracker_.state() == TrackingState::initializing ? init_extractor_ : extractor_;
     extractor.extract(grey, frame.features);
     if (aligning_) {
-        // A copy: the extractor reuses its buffers for the next frame.
+        // Headers only: the tracker copies the levels of the frames it keeps (keyframes).
         auto levels = std::make_shared<std::vector<cv::Mat>>();
         for (int l = 0; l < extractor.levels(); ++l)
-            levels->push_back(extractor.level_image(l).clone());
+            levels->push_back(extractor.level_image(l));
         frame.pyramid = std::move(levels);
     }
     index_features(frame, ctx_.width, ctx_.height);

@@ -67,7 +67,6 @@ class Recorder {
     data::Map& map() { return map_; }
     const std::vector<FrameRecord>& frames() const { return frames_; }
     const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
-    const AlignmentStats& alignment_stats() const { return mapper_.alignment_stats(); }
     int loops() const { return loops_.load(); }
     const SlamContext& context() const { return ctx_; }
     // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.

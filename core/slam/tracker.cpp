@@ -108,6 +108,7 @@ TrackResult Tracker::track(Frame frame) {
     }
     r.state = TrackingState::ok;
     last_ = std::move(frame);
+    last_.pyramid.reset();  // shallow: stale once the next frame is extracted
     return r;
 }
 
@@ -120,6 +121,7 @@ TrackResult Tracker::initialize(Frame& frame) {
     }
     if (!init_reference_ || frame.index - init_reference_->index > kInitMaxWaitFrames) {
         init_reference_ = frame;
+        init_reference_->pyramid = kept_pyramid(frame);
         init_search_centres_ = frame.features.undistorted;
         init_frames_.clear();
         r.note = "waiting for movement";
@@ -130,6 +132,7 @@ TrackResult Tracker::initialize(Frame& frame) {
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
         init_reference_ = frame;
+        init_reference_->pyramid = kept_pyramid(frame);
         init_search_centres_ = frame.features.undistorted;
         init_frames_.clear();
         r.note = "only " + std::to_string(count) + " matches to the reference frame";
@@ -145,6 +148,7 @@ TrackResult Tracker::initialize(Frame& frame) {
     if (!tv) {
         r.note = why;
         init_frames_.push_back(frame);
+        init_frames_.back().pyramid.reset();
         return r;
     }
     std::optional<InitialMap> initial;
@@ -170,6 +174,7 @@ TrackResult Tracker::initialize(Frame& frame) {
     state_ = TrackingState::ok;
     velocity_.reset();
     last_ = std::move(frame);
+    last_.pyramid.reset();  // shallow: stale once the next frame is extracted
     init_reference_.reset();
     r.state = TrackingState::ok;
     r.keyframe = true;
@@ -298,7 +303,7 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
     data::Keyframe& kf = map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera,
                                            ctx_.width, ctx_.height);
-    kf.set_pyramid(frame.pyramid);
+    kf.set_pyramid(kept_pyramid(frame));
     for (std::size_t i = 0; i < frame.points.size(); ++i) {
         if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr)
             map_.associate(kf.id(), i, frame.points[i]);
