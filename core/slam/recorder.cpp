@@ -24,7 +24,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
           [this] { return options_.sequential || (!busy_.load() && queued() == 0); },
-          [this] { mapper_.interrupt(); }) {
+          [this] { mapper_.interrupt(); }, TrackerOptions::for_frame_rate(settings.fps)) {
     ctx_ = make_slam_context(settings, extractor_);
     if (!options_.sequential)
         thread_ = std::thread([this] { mapping_loop(); });

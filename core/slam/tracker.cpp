@@ -278,6 +278,13 @@ int Tracker::track_local_map(Frame& frame) {
     return r.inliers;
 }
 
+TrackerOptions TrackerOptions::for_frame_rate(double fps) {
+    TrackerOptions o;
+    o.max_frames_between_keyframes = std::max(1, static_cast<int>(std::lround(1.0 * fps)));
+    o.min_frames_between_keyframes = std::max(1, static_cast<int>(std::lround(0.1 * fps)));
+    return o;
+}
+
 bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const data::Keyframe* ref = map_.keyframe(reference_kf_);
     if (ref == nullptr)

@@ -36,6 +36,10 @@ struct TrackResult {
 struct TrackerOptions {
     int max_frames_between_keyframes = 30;  // one per second at 30 fps at least
     int min_frames_between_keyframes = 3;   // unless tracking is about to fail
+    // The spacing above for a camera at `fps`: at most 1 s and at least 0.1 s between keyframes
+    // (1 frame at least). Counting frames alone starved a 10 Hz camera of keyframes: on KITTI at
+    // 3 frames apart the map had 50 keyframes and an ATE of 0.336 m, at 1 frame 125 and 0.283 m.
+    static TrackerOptions for_frame_rate(double fps);
     int min_inliers = 30;
     // A frame keeping less than this share of the last frame's map matches (and fewer than
     // sudden_drop_below) is lost, not tracked: a fast head turn leaves the motion model a few

@@ -250,8 +250,10 @@ TEST(SlamRecord, Kitti07First160) {
     const RecordRun r = summarize(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
     std::cerr << "KITTI 07: " << r.tracked << "/" << r.frames << " tracked, ATE " << r.ate_rmse << " m\n";
     EXPECT_GE(static_cast<double>(r.tracked), 0.98 * static_cast<double>(r.frames));
-    // The bar is 0.28 m (ORB-SLAM3 here); measured 0.28-0.32 m, held at 0.35 m.
-    EXPECT_LE(r.ate_rmse, 0.35);
+    // The bar is 0.28 m (ORB-SLAM3 here). Measured 0.336 m with keyframes at least 3 frames
+    // apart (0.3 s at 10 Hz, 50 keyframes); 0.283 m since the spacing is counted in time (0.1 s,
+    // 125 keyframes). Held at 0.30 m.
+    EXPECT_LE(r.ate_rmse, 0.30);
 }
 
 // ---- hard inputs: no crash, and a state that says what is happening -----------------------------

@@ -36,14 +36,16 @@ io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isome
 }
 
 void run(const RecordArgs& a) {
-    const camera::CameraSettings settings = camera::load_camera_settings(a.camera);
+    camera::CameraSettings settings = camera::load_camera_settings(a.camera);
+    if (a.fps > 0)
+        settings.fps = a.fps;  // the recorder spaces keyframes in time
     if (!a.map_out.empty()) {
         // Found out now, not after a long walk.
         const auto dir = std::filesystem::path(a.map_out).parent_path();
         if (!dir.empty() && !std::filesystem::is_directory(dir))
             throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
     }
-    auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
+    auto seq = io::open_image_sequence(a.images, {.fps = settings.fps});
     slam::Recorder recorder(settings, {.sequential = a.sequential, .loop_closing = !a.no_loop_closing});
     Progress progress("record");
     const auto start = std::chrono::steady_clock::now();
