@@ -2,6 +2,7 @@
 // the map file is written, the navigate walk is verified in it; bad inputs give clear errors and
 // never replace a good map.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -112,6 +113,26 @@ TEST_F(CliRecordVerify, ARecordingThatNeverInitializesKeepsTheOldMap) {
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.out.find("never initialized"), std::string::npos) << r.out;
     EXPECT_EQ(test::read_file(dir_->file("route.map")), before);
+}
+
+TEST_F(CliRecordVerify, RealTimeFeedsFramesNoFasterThanTheCameraWould) {
+    ASSERT_EQ(record_->exit_code, 0);
+    // 45 frames at 30 fps span 44/30 s: paced as a camera would deliver them, recording cannot take
+    // less (unpaced, tracking takes them as fast as it can: 1.2 s on the 810-frame bench walk).
+    std::filesystem::create_directories(dir_->path() / "paced");
+    for (int i = 0; i < 45; ++i) {
+        char name[16];
+        std::snprintf(name, sizeof name, "%06d.png", i);
+        std::filesystem::copy_file(dir_->path() / "walk/record/rgb" / name, dir_->path() / "paced" / name);
+    }
+    const auto r =
+        test::run_command(kExe + " record --real-time --camera " + dir_->file("walk/record/camera.yaml") +
+                              " --images " + dir_->file("paced") + " --fps 30",
+                          true);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(test::last_line(r.out));
+    EXPECT_EQ(j.at("frames").get<int>(), 45);
+    EXPECT_GE(j.at("seconds").get<double>(), 44.0 / 30.0);
 }
 
 // `blindnav scale` with check points: the scale is stored in the map, navigate uses it and says so;

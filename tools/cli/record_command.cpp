@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,7 @@ struct RecordArgs {
     double fps = 0;
     bool sequential = false;
     bool no_loop_closing = false;
+    bool real_time = false;
 };
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
@@ -53,12 +56,22 @@ void run(const RecordArgs& a) {
     slam::TrackingState last_state = slam::TrackingState::initializing;
     std::string last_note;
     int loops_said = 0;
+    std::optional<double> first_t;
     while (auto img = seq->next()) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
             throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" +
                         std::to_string(img->grey.rows) + " but " + a.camera + " says " +
                         std::to_string(settings.camera.width()) + "x" +
                         std::to_string(settings.camera.height()));
+        }
+        if (a.real_time) {
+            // As a camera delivers them: frame k is not given before its time since the first frame.
+            // A frame late already is not waited for (the device would drop it; here it is only late).
+            if (!first_t)
+                first_t = img->t;
+            std::this_thread::sleep_until(start +
+                                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                              std::chrono::duration<double>(img->t - *first_t)));
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
@@ -131,6 +144,9 @@ void add_record_command(CLI::App& app) {
     cmd->add_option("--kf-traj-out", a->kf_traj_out, "keyframes, TUM form");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");
     cmd->add_flag("--sequential", a->sequential, "run mapping in the calling thread (repeatable results)");
+    cmd->add_flag("--real-time", a->real_time,
+                  "feed frames at the sequence's own pace, as the camera would (threaded mapping then gets "
+                  "the time it has on the device; without it frames come as fast as tracking takes them)");
     cmd->add_flag("--no-loop-closing", a->no_loop_closing,
                   "do not close loops (to measure what closing gives)");
     cmd->callback([a] { run(*a); });
