@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "core/match/epipolar_candidates.hpp"
+
 namespace blindnav::match {
 
 int match_by_projection(const feature::Features& features, const feature::FeatureGrid& grid,
@@ -135,6 +137,11 @@ std::vector<std::pair<int, int>> match_for_triangulation(const data::Keyframe& k
         if (k2.point(j) == data::kNone)
             free_b.push_back(static_cast<int>(j));
     }
+    // Within the widest band any level allows (plus a pixel); each candidate is then held to its
+    // own level's band. The smallest descriptor distance wins, the lowest index among equals.
+    const double widest = std::sqrt(3.84 * *std::max_element(level_sigma2.begin(), level_sigma2.end()));
+    const EpipolarCandidates candidates(b.undistorted, free_b, left_epipole(f12), widest + 1.0);
+    std::vector<int> near_line;
     std::vector<int> best_for_b(b.size(), 256), owner(b.size(), -1);
     std::vector<int> m(a.size(), -1);
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -145,11 +152,12 @@ std::vector<std::pair<int, int>> match_for_triangulation(const data::Keyframe& k
         const double norm2 = line.x() * line.x() + line.y() * line.y();
         if (norm2 < 1e-18)
             continue;
+        candidates.for_line(line, near_line);
         int best = kThresholdLow + 1, best_j = -1;
-        for (int j : free_b) {
+        for (int j : near_line) {
             const auto uj = static_cast<std::size_t>(j);
             const int d = feature::hamming(a.descriptors[i], b.descriptors[uj]);
-            if (d >= best)
+            if (d > best || (d == best && (best_j < 0 || j > best_j)))
                 continue;
             const Eigen::Vector3d x2(b.undistorted[uj].x(), b.undistorted[uj].y(), 1.0);
             const double dist = line.dot(x2);
