@@ -85,8 +85,8 @@ TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
 // `eval routes` records a synthetic route per seed and reports each run and their median and worst:
 // two seeds of the straight route, procedural textures (no shared data needed).
 TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
-    const auto r =
-        test::run_command(kExe + " eval routes --routes straight --seeds 4,5 --no-photos --truth-check");
+    const auto r = test::run_command(
+        kExe + " eval routes --routes straight --seeds 4,5 --no-photos --truth-check --localize");
     ASSERT_EQ(r.exit_code, 0) << r.out;
     std::vector<nlohmann::json> runs;
     nlohmann::json summary;
@@ -114,6 +114,15 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_LT(std::abs(j.at("local_scale_error_percent").get<double>()), 2.0);
         EXPECT_GT(j.at("scale_spread_percent").get<double>(), 0.0);
         EXPECT_LT(j.at("scale_spread_percent").get<double>(), 2.0);
+        // The navigate pass localized in the run's map, against issue 5's bars.
+        const auto& l = j.at("localization");
+        EXPECT_GE(l.at("localized_share").get<double>(), 0.98);
+        EXPECT_GE(l.at("first_fix_s").get<double>(), 0.0);
+        EXPECT_LE(l.at("first_fix_s").get<double>(), 1.0);
+        EXPECT_GT(l.at("median_cm").get<double>(), 0.0);
+        EXPECT_LE(l.at("median_cm").get<double>(), 3.0);
+        EXPECT_LE(l.at("p95_cm").get<double>(), 10.0);
+        EXPECT_GE(l.at("p95_cm").get<double>(), l.at("median_cm").get<double>());
         shares.push_back(j.at("ate_percent").get<double>());
         // Against the scene's truth: observations aligned to earlier views agree to a few tenths of
         // a pixel on level 0 (about a pixel where the detector left them), more on the higher
@@ -172,6 +181,7 @@ TEST(CliEvalRoutes, AlignedObservationsAgreeBetterWithTheTruth) {
     const auto [aligned, aligned_summary] = single_run(walk);
     const auto [plain, plain_summary] = single_run(walk + " --no-align");
     ASSERT_TRUE(aligned.contains("truth_check"));
+    EXPECT_FALSE(aligned.contains("localization"));  // only asked for with --localize
     ASSERT_TRUE(plain.contains("truth_check"));
     EXPECT_EQ(aligned_summary.at("aligned_observations"), true);
     EXPECT_EQ(plain_summary.at("aligned_observations"), false);

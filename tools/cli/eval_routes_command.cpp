@@ -20,9 +20,11 @@
 #include "core/eval/trajectory_error.hpp"
 #include "core/feature/orb_extractor.hpp"
 #include "core/io/trajectory_io.hpp"
+#include "core/place/map_places.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
+#include "core/slam/localizer.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/photo_paths.hpp"
@@ -36,9 +38,16 @@ struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::string textures, traj_dir;
-    bool no_photos = false, threaded = false, truth_check = false, no_align = false;
+    bool no_photos = false, threaded = false, truth_check = false, no_align = false, localize = false;
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
+};
+
+// The navigate pass localized in the run's map (issue 5's bars), positions compared with the truth
+// through the record pass's Sim(3), as the localization tests do.
+struct LocalizationRun {
+    std::size_t frames = 0, localized = 0;
+    double first_fix_s = -1, median_m = -1, p95_m = -1;  // -1: never localized (null in the JSON)
 };
 
 struct RunResult {
@@ -55,6 +64,7 @@ struct RunResult {
     // The same from the floor and the eye height, as navigate finds it (0: none).
     double eye_height_scale = 0;
     std::optional<TruthCheck> truth_check;
+    std::optional<LocalizationRun> localization;
 };
 
 double median(std::vector<double> v) {
@@ -80,6 +90,38 @@ double median_local_scale(const io::Trajectory& truth, const io::Trajectory& est
             scales.push_back(eval::align_points(from, to, eval::AlignMode::sim3).scale);
     }
     return median(scales);
+}
+
+LocalizationRun localize_navigate_pass(sim::Simulation& simulation, const camera::CameraSettings& settings,
+                                       data::Map& map, const Sim3& map_to_world) {
+    map.drop_unmatched_features();  // as a saved map has them
+    slam::Localizer localizer(settings, map, place::train_vocabulary(map));
+    LocalizationRun out;
+    std::vector<double> errors;
+    cv::Mat grey;
+    const std::size_t n = simulation.frame_count(sim::Pass::navigate);
+    Progress progress("  localize");
+    for (std::size_t i = 0; i < n; ++i) {
+        const sim::RenderedFrame f = simulation.frame(sim::Pass::navigate, i);
+        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
+        const slam::LocalizationResult r = localizer.process(grey, Timestamp::from_seconds(f.t));
+        ++out.frames;
+        progress.update(i + 1, n);
+        if (r.state != slam::LocalizationState::localized)
+            continue;
+        ++out.localized;
+        if (out.first_fix_s < 0)
+            out.first_fix_s = f.t - simulation.samples(sim::Pass::navigate).front().t;
+        const Eigen::Vector3d p =
+            map_to_world.apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
+        errors.push_back((p - f.camera_to_world.translation()).norm());
+    }
+    if (!errors.empty()) {
+        std::sort(errors.begin(), errors.end());
+        out.median_m = errors[errors.size() / 2];
+        out.p95_m = errors[static_cast<std::size_t>(0.95 * static_cast<double>(errors.size() - 1))];
+    }
+    return out;
 }
 
 RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
@@ -130,8 +172,10 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     r.keyframes = recorder.map().keyframe_count();
     r.loops = recorder.loops();
     r.length_m = simulation.recorded_path().length();
+    std::optional<Sim3> map_to_world;
     if (estimate.size() >= 3) {
         const eval::AteResult ate = eval::absolute_trajectory_error(truth, estimate, {});
+        map_to_world = ate.alignment;
         r.ate_m = ate.stats.rmse;
         r.true_scale = ate.alignment.scale;
         r.true_local_scale = median_local_scale(truth, estimate, ate.pairs);
@@ -152,6 +196,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     } catch (const Error& e) {
         std::cerr << route << " seed " << seed << ": no automatic scale: " << e.what() << "\n";
     }
+    if (a.localize && map_to_world)
+        r.localization = localize_navigate_pass(simulation, settings, recorder.map(), *map_to_world);
     return r;
 }
 
@@ -184,6 +230,17 @@ nlohmann::ordered_json to_json(const RunResult& r) {
                             {"frame_mean_expected_px", t.frame_mean_expected_px},
                             {"keyframe_ate_mm", 1000 * t.keyframe_ate_m},
                             {"truth_start_ate_mm", 1000 * t.truth_start_ate_m}};
+    }
+    if (r.localization) {
+        const LocalizationRun& l = *r.localization;
+        j["localization"] = {
+            {"localized_share",
+             l.frames > 0 ? static_cast<double>(l.localized) / static_cast<double>(l.frames) : 0.0},
+            {"first_fix_s",
+             l.first_fix_s < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(l.first_fix_s)},
+            {"median_cm",
+             l.median_m < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * l.median_m)},
+            {"p95_cm", l.p95_m < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * l.p95_m)}};
     }
     return j;
 }
@@ -252,6 +309,9 @@ void add_eval_routes(CLI::App* eval) {
                   "them to earlier views gives)");
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
+    cmd->add_flag("--localize", a->localize,
+                  "also localize each scene's navigate pass in the run's map: share localized, first fix, "
+                  "position error median and 95th percentile against the truth (issue 5's bars)");
     cmd->add_flag("--truth-check", a->truth_check,
                   "also measure each map's observations against the scene's truth, and the drift of an "
                   "adjustment started from the truth (see tools/cli/truth_check.hpp)");
