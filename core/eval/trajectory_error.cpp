@@ -55,6 +55,14 @@ ErrorStats summarize(const std::vector<double>& errors) {
     return s;
 }
 
+double percentile(std::vector<double> values, double q) {
+    if (values.empty())
+        throw Error("percentile of no values");
+    std::sort(values.begin(), values.end());
+    const double rank = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+    return values[static_cast<std::size_t>(std::lround(rank))];
+}
+
 AteResult absolute_trajectory_error(const io::Trajectory& gt, const io::Trajectory& est,
                                     const AteOptions& options) {
     const Matched m = match(gt, est, options.max_dt);

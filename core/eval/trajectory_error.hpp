@@ -23,6 +23,10 @@ struct ErrorStats {
 
 ErrorStats summarize(const std::vector<double>& errors);
 
+// The value at rank round(q * (n - 1)) of the sorted values (q in [0, 1]): the upper of the two
+// middle values for q = 0.5 and an even n. Throws on an empty vector.
+double percentile(std::vector<double> values, double q);
+
 struct AteOptions {
     AlignMode align = AlignMode::sim3;  // the monocular default
     double max_dt = 0.02;               // association window, seconds

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace blindnav::match {
 

@@ -96,11 +96,6 @@ camera::CameraSettings* Localize::settings_ = nullptr;
 Sim3* Localize::map_to_world_ = nullptr;
 std::vector<std::uint8_t>* Localize::bytes_ = nullptr;
 
-double percentile(std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
-    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
-
 TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
     Loaded l = load();
     const std::vector<std::uint8_t> before =
@@ -123,12 +118,12 @@ TEST_F(Localize, TheNavigateWalkIsLocalizedAccuratelyAndTheMapIsNotTouched) {
     }
     ASSERT_FALSE(errors.empty());
     std::cerr << "navigate: " << localized << "/" << frames << " localized, first fix " << first_fix
-              << " s, error median " << percentile(errors, 0.5) * 100 << " cm, p95 "
-              << percentile(errors, 0.95) * 100 << " cm\n";
+              << " s, error median " << eval::percentile(errors, 0.5) * 100 << " cm, p95 "
+              << eval::percentile(errors, 0.95) * 100 << " cm\n";
     EXPECT_GE(static_cast<double>(localized), 0.98 * static_cast<double>(frames));
     EXPECT_LE(first_fix, 1.0);
-    EXPECT_LE(percentile(errors, 0.5), 0.03);
-    EXPECT_LE(percentile(errors, 0.95), 0.10);
+    EXPECT_LE(eval::percentile(errors, 0.5), 0.03);
+    EXPECT_LE(eval::percentile(errors, 0.95), 0.10);
     EXPECT_EQ(mapfile::encode(l.route.settings, *l.route.map, l.route.extra_sections), before)
         << "localization changed the map";
 }

@@ -115,10 +115,8 @@ TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
         wrongly_trusted += errors.back() > 0.5;  // "localized" half a metre off would guide wrongly
     }
     ASSERT_FALSE(errors.empty());
-    std::sort(errors.begin(), errors.end());
     std::sort(ms.begin(), ms.end());
-    const double median = errors[errors.size() / 2],
-                 p95 = errors[static_cast<std::size_t>(0.95 * static_cast<double>(errors.size() - 1))];
+    const double median = eval::percentile(errors, 0.5), p95 = eval::percentile(errors, 0.95);
     std::cerr << GetParam().route << ": " << localized << "/" << frames << " localized, first fix "
               << first_fix << " s, error median " << median * 100 << " cm, p95 " << p95 * 100 << " cm, "
               << ms[ms.size() / 2] << " ms/frame median\n";

@@ -42,6 +42,18 @@ TEST(ErrorStats, Summaries) {
     EXPECT_EQ(s.count, 4u);
 }
 
+TEST(ErrorStats, PercentilesPickTheValueAtTheRoundedRank) {
+    // Unsorted on purpose; ranks of the sorted 1..10 are 0..9.
+    const std::vector<double> v{7, 3, 10, 1, 9, 2, 8, 5, 4, 6};
+    EXPECT_EQ(percentile(v, 0.0), 1);
+    EXPECT_EQ(percentile(v, 0.5), 6);    // rank 4.5 rounds up: the upper middle value
+    EXPECT_EQ(percentile(v, 0.95), 10);  // rank 8.55 -> 9
+    EXPECT_EQ(percentile(v, 1.0), 10);
+    EXPECT_EQ(percentile({4, 1, 2}, 0.5), 2);
+    EXPECT_EQ(percentile({5}, 0.95), 5);
+    EXPECT_THROW(percentile({}, 0.5), Error);
+}
+
 TEST(Ate, KnownSim3IsRecoveredAndErrorIsZero) {
     const io::Trajectory gt = walk(200);
     Sim3 s;

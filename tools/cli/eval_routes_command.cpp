@@ -117,9 +117,8 @@ LocalizationRun localize_navigate_pass(sim::Simulation& simulation, const camera
         errors.push_back((p - f.camera_to_world.translation()).norm());
     }
     if (!errors.empty()) {
-        std::sort(errors.begin(), errors.end());
-        out.median_m = errors[errors.size() / 2];
-        out.p95_m = errors[static_cast<std::size_t>(0.95 * static_cast<double>(errors.size() - 1))];
+        out.median_m = eval::percentile(errors, 0.5);
+        out.p95_m = eval::percentile(errors, 0.95);
     }
     return out;
 }
