@@ -1,5 +1,6 @@
 #include "core/optimize/bundle_adjuster.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -32,8 +33,8 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
 
     ceres::Problem problem;
     for (const BaObservation& o : ba.observations) {
-        auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 6, 3>(new ReprojectionCost(
-            o.pixel.x(), o.pixel.y(), std::sqrt(o.information), cam.fx(), cam.fy(), cam.cx(), cam.cy()));
+        auto* cost = new ReprojectionCostFunction(o.pixel.x(), o.pixel.y(), std::sqrt(o.information),
+                                                  cam.fx(), cam.fy(), cam.cx(), cam.cy());
         problem.AddResidualBlock(cost, opts.robust ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr,
                                  poses[o.camera].data(), points[o.point].data());
     }
@@ -43,7 +44,10 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     }
     ceres::Solver::Options options;
     // Dense Schur complement for local windows (tens of cameras), sparse for global adjustment.
-    options.linear_solver_type = ba.cameras.size() <= 60 ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+    // Fixed cameras do not enter the reduced system: count the free ones.
+    const auto free_cameras =
+        std::count_if(ba.cameras.begin(), ba.cameras.end(), [](const BaCamera& c) { return !c.fixed; });
+    options.linear_solver_type = free_cameras <= 60 ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
     options.max_num_iterations = opts.iterations;
     options.num_threads = 1;
     std::optional<StopWhenAsked> stop;

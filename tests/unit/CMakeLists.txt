@@ -8,6 +8,9 @@ blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene
               LIBS blindnav_sim opencv_imgproc opencv_calib3d opencv_features2d)
 blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixture.cpp LIBS blindnav_mapfile ZLIB::ZLIB)
 blindnav_test(test_slam_geometry unit SOURCES test_slam_geometry.cpp LIBS blindnav_solve blindnav_optimize)
+# The reprojection cost is a Ceres cost function: its test evaluates it next to Ceres autodiff.
+find_package(Ceres REQUIRED)
+blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIBS blindnav_optimize Ceres::ceres)
 blindnav_test(test_patch_alignment unit SOURCES test_patch_alignment.cpp LIBS blindnav_match opencv_imgproc)
 blindnav_test(test_orb_extractor unit SOURCES test_orb_extractor.cpp LIBS blindnav_feature opencv_imgproc opencv_features2d)
 blindnav_test(test_detect_decoders unit SOURCES test_detect_decoders.cpp LIBS blindnav_detect)
