@@ -13,6 +13,7 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
       features_(std::move(features)),
       world_to_camera_(world_to_camera),
       points_(features_.size(), kNone),
+      refined_(features_.size(), false),
       width_(width),
       height_(height) {
     // A programming error, not bad input: the feature arrays are filled together.
@@ -30,6 +31,7 @@ void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::
     for (const auto& [i, px] : moves) {
         features_.undistorted.at(i) = px;
         features_.keypoints.at(i).pt = cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y()));
+        refined_.at(i) = true;
     }
     grid_ = feature::FeatureGrid(features_, width_, height_);
 }
@@ -37,6 +39,7 @@ void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::
 void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
     feature::Features kept;
     std::vector<PointId> points;
+    std::vector<bool> refined;
     kept.keypoints.reserve(keep.size());
     kept.undistorted.reserve(keep.size());
     kept.descriptors.reserve(keep.size());
@@ -45,9 +48,11 @@ void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
         kept.undistorted.push_back(features_.undistorted[i]);
         kept.descriptors.push_back(features_.descriptors[i]);
         points.push_back(points_[i]);
+        refined.push_back(refined_[i]);
     }
     features_ = std::move(kept);
     points_ = std::move(points);
+    refined_ = std::move(refined);
     grid_ = feature::FeatureGrid(features_, width_, height_);
 }
 

@@ -52,6 +52,8 @@ class Keyframe {
     // Moves features to refined positions; the grid is rebuilt. For a camera without distortion only,
     // where a keypoint and its undistorted position are the same pixel.
     void refine_positions(const std::vector<std::pair<std::size_t, Eigen::Vector2d>>& moves);
+    // Whether the feature was moved by refine_positions (aligned to an earlier view of its point).
+    bool refined(std::size_t feature) const { return refined_[feature]; }
 
     // Keeps only the features at `keep` (ascending), with their point links; the grid is rebuilt.
     // The map renumbers the points' observations (Map::drop_unmatched_features).
@@ -68,6 +70,7 @@ class Keyframe {
     feature::FeatureGrid grid_;
     Eigen::Isometry3d world_to_camera_;
     std::vector<PointId> points_;
+    std::vector<bool> refined_;  // per feature, see refined()
     std::map<KeyframeId, int> covisibility_;
     Pyramid pyramid_;
     int width_, height_;

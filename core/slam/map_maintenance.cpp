@@ -43,9 +43,12 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             if (kf == nullptr)
                 continue;
             const std::size_t ci = camera_of(kf_id);
-            const auto& kp = kf->features().keypoints[static_cast<std::size_t>(f)];
-            ba.observations.push_back({ci, pi, kf->features().undistorted[static_cast<std::size_t>(f)],
-                                       1.0 / ctx.level_sigma2[static_cast<std::size_t>(kp.octave)], false});
+            const auto feature = static_cast<std::size_t>(f);
+            const auto& kp = kf->features().keypoints[feature];
+            const double sigma = kf->refined(feature) ? ctx.aligned_sigma : 1.0;
+            ba.observations.push_back(
+                {ci, pi, kf->features().undistorted[feature],
+                 1.0 / (sigma * sigma * ctx.level_sigma2[static_cast<std::size_t>(kp.octave)]), false});
         }
     }
     return out;

@@ -26,6 +26,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
           [this] { return options_.sequential || (!busy_.load() && queued() == 0); },
           [this] { mapper_.interrupt(); }, TrackerOptions::for_frame_rate(settings.fps)) {
     ctx_ = make_slam_context(settings, extractor_);
+    ctx_.aligned_sigma = options_.aligned_observation_sigma;
     if (!options_.sequential)
         thread_ = std::thread([this] { mapping_loop(); });
 }

@@ -36,6 +36,11 @@ struct RecorderOptions {
     // synthetic turning routes it halves the drift. Needs a camera without distortion (keypoints
     // and image pixels must be the same); ignored otherwise.
     bool align_observations = true;
+    // Pixel sigma of an aligned observation in adjustments, relative to a detected corner's. At 1
+    // (the default) both weigh the same. Issue 4's note of 2026-12-18: on the synthetic routes 0.2
+    // brings U and square seeds 1-3 under 0.15 % (the truth shows aligned observations within
+    // 0.2 px), but on KITTI 07 it costs 0.283 -> 0.38 m; kept as a knob for that research.
+    double aligned_observation_sigma = 1.0;
 };
 
 struct FrameRecord {

@@ -15,6 +15,9 @@ struct SlamContext {
     double scale_factor = 1.2;
     std::vector<double> level_scales;  // scale of each pyramid level
     std::vector<double> level_sigma2;  // its pixel noise variance
+    // Pixel sigma of an aligned keyframe observation (Keyframe::refined) relative to a detected
+    // corner's; adjustments weigh observations by it. See RecorderOptions::aligned_observation_sigma.
+    double aligned_sigma = 1.0;
     int levels() const { return static_cast<int>(level_scales.size()); }
 };
 

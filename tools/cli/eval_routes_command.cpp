@@ -41,6 +41,7 @@ struct EvalRoutesArgs {
     bool no_photos = false, threaded = false, truth_check = false, no_align = false, localize = false;
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
+    double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
 };
 
 // The navigate pass localized in the run's map (issue 5's bars), positions compared with the truth
@@ -136,7 +137,9 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     settings.camera = simulation.camera().pinhole();
     if (a.features > 0)
         settings.orb.n_features = a.features;
-    slam::Recorder recorder(settings, {.sequential = !a.threaded, .align_observations = !a.no_align});
+    slam::Recorder recorder(settings, {.sequential = !a.threaded,
+                                       .align_observations = !a.no_align,
+                                       .aligned_observation_sigma = a.aligned_sigma});
     RunResult r;
     r.route = route;
     r.seed = seed;
@@ -269,6 +272,7 @@ void run(const EvalRoutesArgs& a) {
                                    {"seeds", a.seeds},
                                    {"threaded", a.threaded},
                                    {"aligned_observations", !a.no_align},
+                                   {"aligned_sigma", a.aligned_sigma},
                                    {"supersampling", a.supersampling},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
@@ -320,6 +324,11 @@ void add_eval_routes(CLI::App* eval) {
         ->check(CLI::Range(1, 4));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
+    cmd->add_option(
+           "--aligned-sigma", a->aligned_sigma,
+           "pixel sigma of aligned observations in adjustments, relative to detected ones (default 1; "
+           "research: see slam::RecorderOptions::aligned_observation_sigma)")
+        ->check(CLI::Range(0.05, 10.0));
     cmd->callback([a] { run(*a); });
 }
 

@@ -29,6 +29,7 @@ struct RecordArgs {
     bool sequential = false;
     bool no_loop_closing = false;
     bool real_time = false;
+    double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
 };
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
@@ -49,7 +50,9 @@ void run(const RecordArgs& a) {
             throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
     }
     auto seq = io::open_image_sequence(a.images, {.fps = settings.fps});
-    slam::Recorder recorder(settings, {.sequential = a.sequential, .loop_closing = !a.no_loop_closing});
+    slam::Recorder recorder(settings, {.sequential = a.sequential,
+                                       .loop_closing = !a.no_loop_closing,
+                                       .aligned_observation_sigma = a.aligned_sigma});
     Progress progress("record");
     const auto start = std::chrono::steady_clock::now();
     std::size_t frames = 0;
@@ -149,6 +152,10 @@ void add_record_command(CLI::App& app) {
                   "the time it has on the device; without it frames come as fast as tracking takes them)");
     cmd->add_flag("--no-loop-closing", a->no_loop_closing,
                   "do not close loops (to measure what closing gives)");
+    cmd->add_option("--aligned-sigma", a->aligned_sigma,
+                    "research: pixel sigma of aligned observations in adjustments, relative to detected ones "
+                    "(default 1; see slam::RecorderOptions::aligned_observation_sigma)")
+        ->check(CLI::Range(0.05, 10.0));
     cmd->callback([a] { run(*a); });
 }
 
