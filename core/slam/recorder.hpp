@@ -37,9 +37,10 @@ struct RecorderOptions {
     // and image pixels must be the same); ignored otherwise.
     bool align_observations = true;
     // Pixel sigma of an aligned observation in adjustments, relative to a detected corner's. At 1
-    // (the default) both weigh the same. Issue 4's note of 2026-12-18: on the synthetic routes 0.2
-    // brings U and square seeds 1-3 under 0.15 % (the truth shows aligned observations within
-    // 0.2 px), but on KITTI 07 it costs 0.283 -> 0.38 m; kept as a knob for that research.
+    // (the default) both weigh the same. Issue 4's note of 2026-12-18: the two data sets pull
+    // opposite ways. On the synthetic routes 0.2 brings every run under 0.15 % (the truth shows
+    // aligned observations within 0.2 px); on KITTI 07 it costs 0.283 -> 0.38 m, while 2.5 gives
+    // 0.21 m (and the synthetic routes 0.2-0.55 %). Kept as a knob for that research.
     double aligned_observation_sigma = 1.0;
 };
 
