@@ -167,22 +167,16 @@ void Map::update_point_appearance(PointId p_id, const std::vector<double>& level
     }
     if (descs.empty())
         return;
-    // Medoid descriptor: least median distance to the others (each distance computed once: a point
-    // seen from dozens of keyframes made this a visible share of mapping).
-    const std::size_t n = descs.size();
-    std::vector<int> distances(n * n, 0), row(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = i + 1; j < n; ++j)
-            distances[i * n + j] = distances[j * n + i] = feature::hamming(descs[i], descs[j]);
-    }
+    // Medoid descriptor: least median distance to the others.
     std::size_t best = 0;
     int best_median = 1 << 30;
-    for (std::size_t i = 0; i < n; ++i) {
-        std::copy(distances.begin() + static_cast<long>(i * n),
-                  distances.begin() + static_cast<long>((i + 1) * n), row.begin());
-        std::nth_element(row.begin(), row.begin() + static_cast<long>(n / 2), row.end());
-        if (row[n / 2] < best_median) {
-            best_median = row[n / 2];
+    for (std::size_t i = 0; i < descs.size(); ++i) {
+        std::vector<int> d;
+        for (std::size_t j = 0; j < descs.size(); ++j)
+            d.push_back(feature::hamming(descs[i], descs[j]));
+        std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+        if (d[d.size() / 2] < best_median) {
+            best_median = d[d.size() / 2];
             best = i;
         }
     }

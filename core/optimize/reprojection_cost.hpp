@@ -1,7 +1,8 @@
 #pragma once
 // The residual of every optimization here: a point's projection in a camera parametrized as
 // world-to-camera angle-axis (3) + translation (3), minus its observed undistorted pixel, scaled by
-// the square root of the observation's information (1 / sigma^2 of its pyramid level).
+// the square root of the observation's information (1 / sigma^2: its pyramid level's, and for an
+// aligned observation SlamContext::aligned_sigma; see slam::prepare_bundle).
 //
 // Two forms of the same residual: `ReprojectionCost`, a template that Ceres can differentiate
 // automatically (the definition, and the reference the tests hold the other to), and

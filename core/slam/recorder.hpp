@@ -40,7 +40,7 @@ struct RecorderOptions {
     // (the default) both weigh the same. Issue 4's note of 2026-12-18: the two data sets pull
     // opposite ways. On the synthetic routes 0.2 brings every run under 0.15 % (the truth shows
     // aligned observations within 0.2 px); on KITTI 07 it costs 0.283 -> 0.38 m, while 2.5 gives
-    // 0.21 m (and the synthetic routes 0.2-0.55 %). Kept as a knob for that research.
+    // 0.21 m (and U, square and L seeds 1-3 0.17-0.55 %). Kept as a knob for that research.
     double aligned_observation_sigma = 1.0;
 };
 
