@@ -35,8 +35,12 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     for (const BaObservation& o : ba.observations) {
         auto* cost = new ReprojectionCostFunction(o.pixel.x(), o.pixel.y(), std::sqrt(o.information),
                                                   cam.fx(), cam.fy(), cam.cx(), cam.cy());
-        problem.AddResidualBlock(cost, opts.robust ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr,
-                                 poses[o.camera].data(), points[o.point].data());
+        ceres::LossFunction* loss = opts.robust ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr;
+        // A shared observation counts for its share of the cost, with the same robust kernel in
+        // pixels as a whole one.
+        if (o.share != 1.0)
+            loss = new ceres::ScaledLoss(loss, o.share, ceres::TAKE_OWNERSHIP);
+        problem.AddResidualBlock(cost, loss, poses[o.camera].data(), points[o.point].data());
     }
     for (std::size_t i = 0; i < ba.cameras.size(); ++i) {
         if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data()))

@@ -19,8 +19,12 @@ struct BaCamera {
 struct BaObservation {
     std::size_t camera = 0, point = 0;
     Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-    double information = 1.0;
-    bool outlier = false;  // output
+    double information = 1.0;  // 1 / sigma^2 of this observation: what the outlier test uses
+    bool outlier = false;      // output
+    // The part of that information the cost counts: near-identical views of a point share one view's
+    // (their errors are alike; see slam::SlamContext::shared_view_deg). Last, so that an initializer
+    // written before it existed still means what it did.
+    double share = 1.0;
 };
 
 struct BaProblem {

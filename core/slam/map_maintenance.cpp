@@ -1,5 +1,6 @@
 #include "core/slam/map_maintenance.hpp"
 
+#include <cmath>
 #include <map>
 
 namespace blindnav::slam {
@@ -36,8 +37,17 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             out.points.push_back(p);
         }
     }
+    const double shared_cos = std::cos(ctx.shared_view_deg * M_PI / 180);
+    std::vector<Eigen::Vector3d> directions;  // of the point from each keyframe that sees it
     for (std::size_t pi = 0; pi < out.points.size(); ++pi) {
         const data::MapPoint* mp = map.point(out.points[pi]);
+        directions.clear();
+        for (const auto& [kf_id, f] : mp->observations()) {
+            const data::Keyframe* kf = map.keyframe(kf_id);
+            if (kf != nullptr && ctx.shared_view_deg > 0)
+                directions.push_back((mp->position() - kf->centre()).normalized());
+        }
+        std::size_t di = 0;
         for (const auto& [kf_id, f] : mp->observations()) {
             const data::Keyframe* kf = map.keyframe(kf_id);
             if (kf == nullptr)
@@ -46,9 +56,16 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             const auto feature = static_cast<std::size_t>(f);
             const auto& kp = kf->features().keypoints[feature];
             const double sigma = kf->refined(feature) ? ctx.aligned_sigma : 1.0;
+            const double information =
+                1.0 / (sigma * sigma * ctx.level_sigma2[static_cast<std::size_t>(kp.octave)]);
+            double alike = 1;  // itself
+            if (ctx.shared_view_deg > 0) {
+                for (std::size_t dj = 0; dj < directions.size(); ++dj)
+                    alike += dj != di && directions[dj].dot(directions[di]) > shared_cos ? 1 : 0;
+            }
+            ++di;
             ba.observations.push_back(
-                {ci, pi, kf->features().undistorted[feature],
-                 1.0 / (sigma * sigma * ctx.level_sigma2[static_cast<std::size_t>(kp.octave)]), false});
+                {ci, pi, kf->features().undistorted[feature], information, false, 1.0 / alike});
         }
     }
     return out;

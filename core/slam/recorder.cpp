@@ -27,6 +27,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
           [this] { mapper_.interrupt(); }, TrackerOptions::for_frame_rate(settings.fps)) {
     ctx_ = make_slam_context(settings, extractor_);
     ctx_.aligned_sigma = options_.aligned_observation_sigma;
+    ctx_.shared_view_deg = options_.shared_view_deg;
     if (!options_.sequential)
         thread_ = std::thread([this] { mapping_loop(); });
 }

@@ -40,8 +40,19 @@ struct RecorderOptions {
     // (the default) both weigh the same. Issue 4's note of 2026-12-18: the two data sets pull
     // opposite ways. On the synthetic routes 0.2 brings every run under 0.15 % (the truth shows
     // aligned observations within 0.2 px); on KITTI 07 it costs 0.283 -> 0.38 m, while 2.5 gives
-    // 0.21 m (and U, square and L seeds 1-3 0.17-0.55 %). Kept as a knob for that research.
+    // 0.21 m (and U, square and L seeds 1-3 0.17-0.55 %). Kept as a knob for that research. The
+    // KITTI gain is not noise (five runs with nudged ORB settings: 0.28-0.31 m at 1, 0.19-0.22 at
+    // 2.5) and comes from the aligned observations of points seen under less than 2 degrees of
+    // parallax, which the synthetic routes need weighed tightly (issue 4's third note of 2026-12-18).
     double aligned_observation_sigma = 1.0;
+    // Observations of a point from directions within this many degrees of each other share one
+    // observation's weight in adjustments (SlamContext::shared_view_deg; 0 = off). A research knob,
+    // off: at 3 (issue 4's third note of 2026-12-18) KITTI 07 goes 0.283 -> 0.228 m (five runs with
+    // nudged ORB settings: 0.28-0.31 -> 0.22-0.24 m; threaded 0.30-0.33 -> 0.28-0.30) and the
+    // synthetic routes over seeds 1-6 stay about the same on average (U, square, L mean 0.199 ->
+    // 0.207 %: U better, L worse), but the square walked past its start closes worse (0.09 -> 0.15 %,
+    // start/revisit gap 25 mm against the issue's 20), with or without a time limit on sharing.
+    double shared_view_deg = 0.0;
 };
 
 struct FrameRecord {

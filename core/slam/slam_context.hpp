@@ -18,6 +18,12 @@ struct SlamContext {
     // Pixel sigma of an aligned keyframe observation (Keyframe::refined) relative to a detected
     // corner's; adjustments weigh observations by it. See RecorderOptions::aligned_observation_sigma.
     double aligned_sigma = 1.0;
+    // Observations of a point from directions within this angle (degrees) of each other share one
+    // observation's weight in adjustments: a car creeping forward or a walker pausing makes many
+    // keyframes that see a point alike, with alike errors, and counted as independent they outvote
+    // the views that carry the parallax. 0 counts each observation fully. See
+    // RecorderOptions::shared_view_deg.
+    double shared_view_deg = 0.0;
     int levels() const { return static_cast<int>(level_scales.size()); }
 };
 

@@ -42,6 +42,7 @@ struct EvalRoutesArgs {
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
     double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
+    double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
 };
 
 // The navigate pass localized in the run's map (issue 5's bars), positions compared with the truth
@@ -139,7 +140,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         settings.orb.n_features = a.features;
     slam::Recorder recorder(settings, {.sequential = !a.threaded,
                                        .align_observations = !a.no_align,
-                                       .aligned_observation_sigma = a.aligned_sigma});
+                                       .aligned_observation_sigma = a.aligned_sigma,
+                                       .shared_view_deg = a.shared_view_deg});
     RunResult r;
     r.route = route;
     r.seed = seed;
@@ -273,6 +275,7 @@ void run(const EvalRoutesArgs& a) {
                                    {"threaded", a.threaded},
                                    {"aligned_observations", !a.no_align},
                                    {"aligned_sigma", a.aligned_sigma},
+                                   {"shared_view_deg", a.shared_view_deg},
                                    {"supersampling", a.supersampling},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
@@ -329,6 +332,11 @@ void add_eval_routes(CLI::App* eval) {
            "pixel sigma of aligned observations in adjustments, relative to detected ones (default 1; "
            "research: see slam::RecorderOptions::aligned_observation_sigma)")
         ->check(CLI::Range(0.05, 10.0));
+    cmd->add_option(
+           "--shared-view-deg", a->shared_view_deg,
+           "observations of a point from directions this close (degrees) share one observation's "
+           "weight in adjustments (research, default 0 = off; see slam::RecorderOptions::shared_view_deg)")
+        ->check(CLI::Range(0.0, 30.0));
     cmd->callback([a] { run(*a); });
 }
 
