@@ -1,9 +1,21 @@
 #include "core/slam/map_maintenance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
 namespace blindnav::slam {
+namespace {
+
+// How many of `directions` lie within the angle of cosine `min_cos` of directions[i], itself included.
+double alike_views(const std::vector<Eigen::Vector3d>& directions, std::size_t i, double min_cos) {
+    double n = 0;
+    for (const Eigen::Vector3d& d : directions)
+        n += d.dot(directions[i]) > min_cos ? 1 : 0;
+    return std::max(n, 1.0);
+}
+
+}  // namespace
 
 PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
                               const std::set<data::KeyframeId>& active, data::KeyframeId gauge) {
@@ -37,17 +49,19 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             out.points.push_back(p);
         }
     }
+    const bool sharing = ctx.shared_view_deg > 0;
     const double shared_cos = std::cos(ctx.shared_view_deg * M_PI / 180);
     std::vector<Eigen::Vector3d> directions;  // of the point from each keyframe that sees it
     for (std::size_t pi = 0; pi < out.points.size(); ++pi) {
         const data::MapPoint* mp = map.point(out.points[pi]);
         directions.clear();
-        for (const auto& [kf_id, f] : mp->observations()) {
-            const data::Keyframe* kf = map.keyframe(kf_id);
-            if (kf != nullptr && ctx.shared_view_deg > 0)
-                directions.push_back((mp->position() - kf->centre()).normalized());
+        if (sharing) {
+            for (const auto& [kf_id, f] : mp->observations()) {
+                if (const data::Keyframe* kf = map.keyframe(kf_id))
+                    directions.push_back((mp->position() - kf->centre()).normalized());
+            }
         }
-        std::size_t di = 0;
+        std::size_t di = 0;  // index into directions: the keyframes that exist, in the same order
         for (const auto& [kf_id, f] : mp->observations()) {
             const data::Keyframe* kf = map.keyframe(kf_id);
             if (kf == nullptr)
@@ -58,14 +72,10 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             const double sigma = kf->refined(feature) ? ctx.aligned_sigma : 1.0;
             const double information =
                 1.0 / (sigma * sigma * ctx.level_sigma2[static_cast<std::size_t>(kp.octave)]);
-            double alike = 1;  // itself
-            if (ctx.shared_view_deg > 0) {
-                for (std::size_t dj = 0; dj < directions.size(); ++dj)
-                    alike += dj != di && directions[dj].dot(directions[di]) > shared_cos ? 1 : 0;
-            }
+            const double share = sharing ? 1.0 / alike_views(directions, di, shared_cos) : 1.0;
             ++di;
             ba.observations.push_back(
-                {ci, pi, kf->features().undistorted[feature], information, false, 1.0 / alike});
+                {ci, pi, kf->features().undistorted[feature], information, false, share});
         }
     }
     return out;

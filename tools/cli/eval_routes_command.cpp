@@ -29,6 +29,7 @@
 #include "tools/cli/commands.hpp"
 #include "tools/cli/photo_paths.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/recorder_research_options.hpp"
 #include "tools/cli/truth_check.hpp"
 
 namespace blindnav::cli {
@@ -38,11 +39,10 @@ struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::string textures, traj_dir;
-    bool no_photos = false, threaded = false, truth_check = false, no_align = false, localize = false;
+    bool no_photos = false, threaded = false, truth_check = false, localize = false;
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
-    double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
-    double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
+    RecorderResearchArgs research;
 };
 
 // The navigate pass localized in the run's map (issue 5's bars), positions compared with the truth
@@ -138,10 +138,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     settings.camera = simulation.camera().pinhole();
     if (a.features > 0)
         settings.orb.n_features = a.features;
-    slam::Recorder recorder(settings, {.sequential = !a.threaded,
-                                       .align_observations = !a.no_align,
-                                       .aligned_observation_sigma = a.aligned_sigma,
-                                       .shared_view_deg = a.shared_view_deg});
+    slam::Recorder recorder(settings, a.research.applied_to({.sequential = !a.threaded}));
     RunResult r;
     r.route = route;
     r.seed = seed;
@@ -273,9 +270,9 @@ void run(const EvalRoutesArgs& a) {
     nlohmann::ordered_json summary{{"type", "summary"},
                                    {"seeds", a.seeds},
                                    {"threaded", a.threaded},
-                                   {"aligned_observations", !a.no_align},
-                                   {"aligned_sigma", a.aligned_sigma},
-                                   {"shared_view_deg", a.shared_view_deg},
+                                   {"aligned_observations", !a.research.no_align},
+                                   {"aligned_sigma", a.research.aligned_sigma},
+                                   {"shared_view_deg", a.research.shared_view_deg},
                                    {"supersampling", a.supersampling},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
@@ -310,9 +307,6 @@ void add_eval_routes(CLI::App* eval) {
     cmd->add_option("--traj-dir", a->traj_dir,
                     "write each run's estimate and truth here (TUM: ROUTE_seedN_est.txt, _truth.txt)")
         ->check(CLI::ExistingDirectory);
-    cmd->add_flag("--no-align", a->no_align,
-                  "keep keyframe observations where the detector put them (to measure what aligning "
-                  "them to earlier views gives)");
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
     cmd->add_flag("--localize", a->localize,
@@ -327,16 +321,7 @@ void add_eval_routes(CLI::App* eval) {
         ->check(CLI::Range(1, 4));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
-    cmd->add_option(
-           "--aligned-sigma", a->aligned_sigma,
-           "pixel sigma of aligned observations in adjustments, relative to detected ones (default 1; "
-           "research: see slam::RecorderOptions::aligned_observation_sigma)")
-        ->check(CLI::Range(0.05, 10.0));
-    cmd->add_option(
-           "--shared-view-deg", a->shared_view_deg,
-           "observations of a point from directions this close (degrees) share one observation's "
-           "weight in adjustments (research, default 0 = off; see slam::RecorderOptions::shared_view_deg)")
-        ->check(CLI::Range(0.0, 30.0));
+    add_recorder_research_options(cmd, a->research);
     cmd->callback([a] { run(*a); });
 }
 

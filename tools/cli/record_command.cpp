@@ -19,6 +19,7 @@
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/recorder_research_options.hpp"
 
 namespace blindnav::cli {
 namespace {
@@ -29,9 +30,7 @@ struct RecordArgs {
     bool sequential = false;
     bool no_loop_closing = false;
     bool real_time = false;
-    bool no_align = false;
-    double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
-    double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
+    RecorderResearchArgs research;
 };
 
 io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isometry3d>>& poses) {
@@ -52,11 +51,8 @@ void run(const RecordArgs& a) {
             throw Error(a.map_out + ": folder " + dir.string() + " does not exist");
     }
     auto seq = io::open_image_sequence(a.images, {.fps = settings.fps});
-    slam::Recorder recorder(settings, {.sequential = a.sequential,
-                                       .loop_closing = !a.no_loop_closing,
-                                       .align_observations = !a.no_align,
-                                       .aligned_observation_sigma = a.aligned_sigma,
-                                       .shared_view_deg = a.shared_view_deg});
+    slam::Recorder recorder(
+        settings, a.research.applied_to({.sequential = a.sequential, .loop_closing = !a.no_loop_closing}));
     Progress progress("record");
     const auto start = std::chrono::steady_clock::now();
     std::size_t frames = 0;
@@ -156,18 +152,7 @@ void add_record_command(CLI::App& app) {
                   "the time it has on the device; without it frames come as fast as tracking takes them)");
     cmd->add_flag("--no-loop-closing", a->no_loop_closing,
                   "do not close loops (to measure what closing gives)");
-    cmd->add_flag("--no-align", a->no_align,
-                  "research: keep keyframe observations where the detector put them (to measure what "
-                  "aligning them to earlier views gives)");
-    cmd->add_option("--aligned-sigma", a->aligned_sigma,
-                    "research: pixel sigma of aligned observations in adjustments, relative to detected ones "
-                    "(default 1; see slam::RecorderOptions::aligned_observation_sigma)")
-        ->check(CLI::Range(0.05, 10.0));
-    cmd->add_option(
-           "--shared-view-deg", a->shared_view_deg,
-           "observations of a point from directions this close (degrees) share one observation's "
-           "weight in adjustments (research, default 0 = off; see slam::RecorderOptions::shared_view_deg)")
-        ->check(CLI::Range(0.0, 30.0));
+    add_recorder_research_options(cmd, a->research);
     cmd->callback([a] { run(*a); });
 }
 

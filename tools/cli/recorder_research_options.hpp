@@ -1,0 +1,40 @@
+#pragma once
+// The recorder's research knobs, offered alike by `blindnav record` (real sequences) and
+// `blindnav eval routes` (synthetic ones), so that a finding on one can be checked on the other.
+
+#include <CLI/CLI.hpp>
+
+#include "core/slam/recorder.hpp"
+
+namespace blindnav::cli {
+
+struct RecorderResearchArgs {
+    bool no_align = false;
+    double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
+    double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
+
+    // `options` with the knobs set.
+    slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
+        options.align_observations = !no_align;
+        options.aligned_observation_sigma = aligned_sigma;
+        options.shared_view_deg = shared_view_deg;
+        return options;
+    }
+};
+
+inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a) {
+    cmd->add_flag("--no-align", a.no_align,
+                  "research: keep keyframe observations where the detector put them (to measure what "
+                  "aligning them to earlier views gives)");
+    cmd->add_option("--aligned-sigma", a.aligned_sigma,
+                    "research: pixel sigma of aligned observations in adjustments, relative to detected ones "
+                    "(default 1; see slam::RecorderOptions::aligned_observation_sigma)")
+        ->check(CLI::Range(0.05, 10.0));
+    cmd->add_option("--shared-view-deg", a.shared_view_deg,
+                    "research: observations of a point from directions this close (degrees) share one "
+                    "observation's weight in adjustments (default 0 = off; see "
+                    "slam::RecorderOptions::shared_view_deg)")
+        ->check(CLI::Range(0.0, 30.0));
+}
+
+}  // namespace blindnav::cli
