@@ -13,8 +13,16 @@
 
 namespace blindnav::slam {
 
-Eigen::Vector2d project(const camera::PinholeCamera& cam, const Eigen::Vector3d& pc) {
-    return {cam.fx() * pc.x() / pc.z() + cam.cx(), cam.fy() * pc.y() / pc.z() + cam.cy()};
+std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx, const Eigen::Isometry3d& world_to_camera,
+                                              const Eigen::Vector3d& point) {
+    const Eigen::Vector3d pc = world_to_camera * point;
+    if (pc.z() <= 0)
+        return std::nullopt;
+    const camera::PinholeCamera& cam = ctx.camera;
+    const Eigen::Vector2d px(cam.fx() * pc.x() / pc.z() + cam.cx(), cam.fy() * pc.y() / pc.z() + cam.cy());
+    if (px.x() < 0 || px.y() < 0 || px.x() >= ctx.width || px.y() >= ctx.height)
+        return std::nullopt;
+    return px;
 }
 
 int optimize_and_prune(const SlamContext& ctx, const data::Map& map, Frame& frame) {
@@ -51,14 +59,11 @@ int match_from_frame(const SlamContext& ctx, const data::Map& map, const Frame& 
         const data::MapPoint* p = map.point(last.points[i]);
         if (p == nullptr)
             continue;
-        const Eigen::Vector3d pc = frame.world_to_camera * p->position();
-        if (pc.z() <= 0)
-            continue;
-        const Eigen::Vector2d px = project(ctx.camera, pc);
-        if (px.x() < 0 || px.y() < 0 || px.x() >= ctx.width || px.y() >= ctx.height)
+        const auto px = pixel_in_image(ctx, frame.world_to_camera, p->position());
+        if (!px)
             continue;
         const int level = last.features.keypoints[i].octave;
-        pts.push_back({p->id(), px, level, p->descriptor(),
+        pts.push_back({p->id(), *px, level, p->descriptor(),
                        radius * ctx.level_scales[static_cast<std::size_t>(level)]});
     }
     return match::match_by_projection(frame.features, frame.grid, pts, frame.points, 0.9);
@@ -199,11 +204,8 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
             const data::MapPoint* p = map.point(id);
             if (p == nullptr)
                 continue;
-            const Eigen::Vector3d pc = frame.world_to_camera * p->position();
-            if (pc.z() <= 0)
-                continue;
-            const Eigen::Vector2d px = project(ctx.camera, pc);
-            if (px.x() < 0 || px.y() < 0 || px.x() >= ctx.width || px.y() >= ctx.height)
+            const auto px = pixel_in_image(ctx, frame.world_to_camera, p->position());
+            if (!px)
                 continue;
             const Eigen::Vector3d ray = p->position() - centre;
             const double dist = ray.norm();
@@ -216,7 +218,7 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
             const int level = p->predict_level(dist, ctx.scale_factor, ctx.levels());
             const double radius =
                 (view_cos > 0.998 ? 2.5 : 4.0) * ctx.level_scales[static_cast<std::size_t>(level)];
-            pts.push_back({id, px, level, p->descriptor(), radius});
+            pts.push_back({id, *px, level, p->descriptor(), radius});
         }
     }
     match::match_by_projection(frame.features, frame.grid, pts, frame.points, 0.8);

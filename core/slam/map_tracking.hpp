@@ -12,8 +12,10 @@
 
 namespace blindnav::slam {
 
-// Ideal pinhole projection of a point in the camera frame (z > 0).
-Eigen::Vector2d project(const camera::PinholeCamera& camera, const Eigen::Vector3d& point_in_camera);
+// Where a map point appears in the image of a camera at `world_to_camera` (ideal pinhole, as the
+// undistorted keypoints): nothing when it is behind the camera or outside the image.
+std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx, const Eigen::Isometry3d& world_to_camera,
+                                              const Eigen::Vector3d& point);
 
 // Robust pose-only refinement of frame.world_to_camera on its matched points; outliers are unmatched.
 // Returns the number of inliers.

@@ -202,14 +202,11 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
                 const data::MapPoint* p = map_.point(kf->point(i));
                 if (p == nullptr)
                     continue;
-                const Eigen::Vector3d pc = f.world_to_camera * p->position();
-                if (pc.z() <= 0)
-                    continue;
-                const Eigen::Vector2d px = project(ctx_.camera, pc);
-                if (px.x() < 0 || px.y() < 0 || px.x() >= ctx_.width || px.y() >= ctx_.height)
+                const auto px = pixel_in_image(ctx_, f.world_to_camera, p->position());
+                if (!px)
                     continue;
                 const int level = kf->features().keypoints[i].octave;
-                pts.push_back({p->id(), px, level, p->descriptor(),
+                pts.push_back({p->id(), *px, level, p->descriptor(),
                                20.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
             }
         }
