@@ -13,7 +13,8 @@
 
 namespace blindnav::slam {
 
-std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx, const Eigen::Isometry3d& world_to_camera,
+std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx,
+                                              const Eigen::Isometry3d& world_to_camera,
                                               const Eigen::Vector3d& point) {
     const Eigen::Vector3d pc = world_to_camera * point;
     if (pc.z() <= 0)

@@ -14,7 +14,8 @@ namespace blindnav::slam {
 
 // Where a map point appears in the image of a camera at `world_to_camera` (ideal pinhole, as the
 // undistorted keypoints): nothing when it is behind the camera or outside the image.
-std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx, const Eigen::Isometry3d& world_to_camera,
+std::optional<Eigen::Vector2d> pixel_in_image(const SlamContext& ctx,
+                                              const Eigen::Isometry3d& world_to_camera,
                                               const Eigen::Vector3d& point);
 
 // Robust pose-only refinement of frame.world_to_camera on its matched points; outliers are unmatched.
