@@ -114,6 +114,14 @@ TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
         EXPECT_LT(std::abs(j.at("local_scale_error_percent").get<double>()), 2.0);
         EXPECT_GT(j.at("scale_spread_percent").get<double>(), 0.0);
         EXPECT_LT(j.at("scale_spread_percent").get<double>(), 2.0);
+        // The aligned observations against the map (core/slam/aligned_error_model.hpp): most of a
+        // synthetic map's observations are aligned, well within a level sigma.
+        const auto& ae = j.at("aligned_errors");
+        EXPECT_GT(ae.at("observations").get<int>(), 1000);
+        EXPECT_GT(ae.at("rms_level_sigmas").get<double>(), 0.0);
+        EXPECT_LT(ae.at("rms_level_sigmas").get<double>(), 0.5);
+        EXPECT_GT(ae.at("lag1_correlation").get<double>(), -1.0);
+        EXPECT_LT(ae.at("lag1_correlation").get<double>(), 1.0);
         // The navigate pass localized in the run's map, against issue 5's bars.
         const auto& l = j.at("localization");
         EXPECT_GE(l.at("localized_share").get<double>(), 0.98);

@@ -24,6 +24,7 @@
 #include "core/session/route_session.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
+#include "core/slam/aligned_error_model.hpp"
 #include "core/slam/localizer.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
@@ -58,7 +59,8 @@ struct RunResult {
     std::size_t frames = 0, tracked = 0, keyframes = 0;
     int first_ok = -1, loops = 0;
     double length_m = 0, ate_m = 0, seconds = 0;
-    double true_scale = 0;  // metres per map unit, from the alignment with the truth
+    slam::AlignedErrorStats aligned_errors;  // against the map (core/slam/aligned_error_model.hpp)
+    double true_scale = 0;                   // metres per map unit, from the alignment with the truth
     // The median of the scales of 3 s stretches, each aligned alone: where the map bends, the
     // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
     double true_local_scale = 0;
@@ -172,6 +174,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     r.frames = n;
     r.keyframes = recorder.map().keyframe_count();
     r.loops = recorder.loops();
+    r.aligned_errors = slam::measure_aligned_errors(recorder.context(), recorder.map());
     r.length_m = simulation.recorded_path().length();
     std::optional<Sim3> map_to_world;
     if (estimate.size() >= 3) {
@@ -221,7 +224,11 @@ nlohmann::ordered_json to_json(const RunResult& r) {
                                           : 100.0},
         {"scale_spread_percent",
          r.scale_spread < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(100 * r.scale_spread)},
-        {"seconds", r.seconds}};
+        {"seconds", r.seconds},
+        {"aligned_errors",
+         {{"rms_level_sigmas", r.aligned_errors.rms},
+          {"lag1_correlation", r.aligned_errors.lag1_correlation},
+          {"observations", r.aligned_errors.observations}}}};
     if (r.truth_check) {
         const TruthCheck& t = *r.truth_check;
         j["truth_check"] = {{"median_error_px", t.median_error_px},

@@ -16,6 +16,7 @@
 #include "core/io/image_sequence.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/session/recording.hpp"
+#include "core/slam/aligned_error_model.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/progress.hpp"
@@ -132,6 +133,11 @@ void run(const RecordArgs& a) {
               << m.cull_ms << " ms in total; " << m.points_created << " points created, " << m.points_culled
               << " culled, " << m.keyframes_culled << " keyframes culled; local adjustments skipped "
               << m.bundles_skipped << ", cut short " << m.bundles_interrupted << "\n";
+    // How alike real tracks' aligned errors run (see core/slam/aligned_error_model.hpp).
+    const slam::AlignedErrorStats aligned = slam::measure_aligned_errors(recorder.context(), recorder.map());
+    std::cerr << "record: aligned observations against the map: RMS " << aligned.rms
+              << " level sigmas, lag-1 correlation along tracks " << aligned.lag1_correlation << " ("
+              << aligned.observations << " observations)\n";
     std::cout << j.dump() << std::endl;
 }
 
