@@ -42,8 +42,10 @@ struct RecorderOptions {
     // aligned observations within 0.2 px); on KITTI 07 it costs 0.283 -> 0.38 m, while 2.5 gives
     // 0.21 m (and U, square and L seeds 1-3 0.17-0.55 %). Kept as a knob for that research. The
     // KITTI gain is not noise (five runs with nudged ORB settings: 0.28-0.31 m at 1, 0.19-0.22 at
-    // 2.5) and comes from the aligned observations of points seen under less than 2 degrees of
-    // parallax, which the synthetic routes need weighed tightly (issue 4's third note of 2026-12-18).
+    // 2.5). What misleads KITTI is the part of real tracks along their own image motion, in the
+    // order they run (tracks come out shorter than the true motion, most in the turns; plain LK
+    // tracks on the raw images show it too); the synthetic routes need that same part weighed
+    // tightly (issue 4's third and fourth notes of 2026-12-18; see aligned_error_model.hpp).
     double aligned_observation_sigma = 1.0;
     // Observations of a point from directions within this many degrees of each other share one
     // observation's weight in adjustments (SlamContext::shared_view_deg; 0 = off). A research knob,
