@@ -1,6 +1,5 @@
 #include "core/slam/aligned_error_model.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/optimize/reprojection_cost.hpp"
@@ -11,16 +10,7 @@ AlignedErrorStats measure_aligned_errors(const SlamContext& ctx, const data::Map
     const double gate = optimize::kChi2Mono * ctx.aligned_sigma * ctx.aligned_sigma;
     double sum_squares = 0, sum_products = 0, sum_pair_squares = 0;
     AlignedErrorStats stats;
-    std::vector<data::PointId> points;
-    for (data::KeyframeId id : map.keyframes_in_order()) {
-        for (data::PointId p : map.keyframe(id)->points()) {
-            if (p != data::kNone)
-                points.push_back(p);
-        }
-    }
-    std::sort(points.begin(), points.end());
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    for (data::PointId pid : points) {
+    for (data::PointId pid : map.point_ids()) {
         const data::MapPoint* point = map.point(pid);
         if (point == nullptr)
             continue;
@@ -36,12 +26,9 @@ AlignedErrorStats measure_aligned_errors(const SlamContext& ctx, const data::Map
             const Eigen::Vector3d pc = kf->world_to_camera() * point->position();
             if (pc.z() <= 0)
                 continue;
-            const camera::PinholeCamera& cam = ctx.camera;
-            const Eigen::Vector2d projected(cam.fx() * pc.x() / pc.z() + cam.cx(),
-                                            cam.fy() * pc.y() / pc.z() + cam.cy());
             const auto level = static_cast<std::size_t>(kf->features().keypoints[feature].octave);
-            const Eigen::Vector2d e =
-                (kf->features().undistorted[feature] - projected) / std::sqrt(ctx.level_sigma2[level]);
+            const Eigen::Vector2d e = (kf->features().undistorted[feature] - ctx.camera.project(pc)) /
+                                      std::sqrt(ctx.level_sigma2[level]);
             if (e.squaredNorm() > gate) {
                 has_previous = false;
                 continue;

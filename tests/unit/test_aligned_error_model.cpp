@@ -1,7 +1,6 @@
 // measure_aligned_errors recovers the size and the correlation along tracks of aligned
 // observations' errors put there, ignores detected observations and leaves out what the
 // adjustment's gate would reject.
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -11,21 +10,10 @@
 
 #include "core/slam/aligned_error_model.hpp"
 #include "tests/support/map_fixture.hpp"
+#include "tests/support/slam_context_fixture.hpp"
 
 namespace blindnav::slam {
 namespace {
-
-SlamContext fixture_context() {
-    SlamContext c;
-    c.camera = camera::PinholeCamera(525, 525, 319.5, 239.5, 640, 480);
-    c.width = 640;
-    c.height = 480;
-    for (int l = 0; l < 8; ++l) {
-        c.level_scales.push_back(std::pow(1.2, l));
-        c.level_sigma2.push_back(std::pow(1.2, 2 * l));
-    }
-    return c;
-}
 
 // Moves every observation of every point by an error sequence along the point's track (keyframe
 // order): stationary AR(1) with per-axis sigma `sigma` (in level sigmas) and correlation `rho`.
@@ -35,16 +23,7 @@ void perturb_tracks(data::Map& map, double sigma, double rho, const SlamContext&
     std::mt19937 rng(seed);
     std::normal_distribution<double> normal(0.0, 1.0);
     std::map<data::KeyframeId, std::vector<std::pair<std::size_t, Eigen::Vector2d>>> aligned;
-    std::vector<data::PointId> points;
-    for (data::KeyframeId id : map.keyframes_in_order()) {
-        for (data::PointId p : map.keyframe(id)->points()) {
-            if (p != data::kNone)
-                points.push_back(p);
-        }
-    }
-    std::sort(points.begin(), points.end());
-    points.erase(std::unique(points.begin(), points.end()), points.end());
-    for (data::PointId pid : points) {
+    for (data::PointId pid : map.point_ids()) {
         if (pid % 2 == 0)
             continue;
         Eigen::Vector2d e(sigma * normal(rng), sigma * normal(rng));
@@ -65,7 +44,7 @@ void perturb_tracks(data::Map& map, double sigma, double rho, const SlamContext&
 }
 
 TEST(AlignedErrorModel, MeasuresTheSizeAndCorrelationPutOnTheTracks) {
-    const SlamContext ctx = fixture_context();
+    const SlamContext ctx = test::fixture_slam_context();
     {
         data::Map exact;
         test::build_fixture_map(exact, 8, 600);
@@ -87,7 +66,7 @@ TEST(AlignedErrorModel, MeasuresTheSizeAndCorrelationPutOnTheTracks) {
 // An error beyond the adjustment's gate at the context's sigma is an outlier, not a measure of
 // the others: it is left out.
 TEST(AlignedErrorModel, LeavesOutWhatTheGateRejects) {
-    SlamContext ctx = fixture_context();
+    SlamContext ctx = test::fixture_slam_context();
     data::Map map;
     test::build_fixture_map(map, 8, 600);
     perturb_tracks(map, 0.4, 0.0, ctx, 5);

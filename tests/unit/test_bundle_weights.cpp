@@ -11,21 +11,10 @@
 #include "core/optimize/bundle_adjuster.hpp"
 #include "core/slam/map_maintenance.hpp"
 #include "tests/support/map_fixture.hpp"
+#include "tests/support/slam_context_fixture.hpp"
 
 namespace blindnav::slam {
 namespace {
-
-SlamContext fixture_context() {
-    SlamContext c;
-    c.camera = camera::PinholeCamera(525, 525, 319.5, 239.5, 640, 480);
-    c.width = 640;
-    c.height = 480;
-    for (int l = 0; l < 8; ++l) {
-        c.level_scales.push_back(std::pow(1.2, l));
-        c.level_sigma2.push_back(std::pow(1.2, 2 * l));
-    }
-    return c;
-}
 
 // Aligns (in place: the same pixel) every third linked feature of `kf`; returns their points.
 std::set<data::PointId> refine_every_third(data::Keyframe& kf) {
@@ -50,7 +39,7 @@ TEST(BundleWeights, AlignedObservationsWeighByTheirSigmaAndDetectedOnesByTheirLe
     ASSERT_GT(refined_points.size(), 10u);
 
     for (double sigma : {1.0, 0.25}) {
-        SlamContext ctx = fixture_context();
+        SlamContext ctx = test::fixture_slam_context();
         ctx.aligned_sigma = sigma;
         const std::set<data::KeyframeId> active(order.begin(), order.end());
         const PreparedBundle bundle = prepare_bundle(ctx, map, active, order.front());
@@ -108,7 +97,7 @@ TEST(BundleWeights, ObservationsFromAlikeDirectionsShareOneWeight) {
     const std::vector<data::KeyframeId> order = map.keyframes_in_order();
     const std::set<data::KeyframeId> active(order.begin(), order.end());
     for (double degrees : {0.0, 3.0}) {
-        SlamContext ctx = fixture_context();
+        SlamContext ctx = test::fixture_slam_context();
         ctx.shared_view_deg = degrees;
         const PreparedBundle bundle = prepare_bundle(ctx, map, active, order.front());
         int shared = 0, whole = 0;

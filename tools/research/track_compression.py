@@ -12,7 +12,7 @@ the turns).
 
 It reads a KITTI odometry folder (image_0/, poses.txt, calib.txt) or a TUM folder as `blindnav sim`
 writes one (rgb.txt, groundtruth.txt, camera.yaml without distortion), so that a synthetic route can
-be held to the same check (U seed 2 record pass: flat within +-0.01 px by blindnav's own dump).
+be held to the same check (U seed 2 record pass at 30 fps, 10 fps and outdoors: within +-0.01 px over all tracks).
 
 Needs python3-numpy and python3-opencv (Debian). Usage:
   tools/research/track_compression.py ../shared/data/kitti07_first160 [--offset X Z]
