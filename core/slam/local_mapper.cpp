@@ -66,7 +66,9 @@ void LocalMapper::process(data::KeyframeId id) {
     } else {
         PreparedBundle bundle = prepare_local_bundle(id);
         lock.unlock();
+        adjusting_.store(true);
         const bool solved = solve_bundle(ctx_, bundle, 5, &interrupt_);
+        adjusting_.store(false);
         lock.lock();
         if (interrupt_.load())
             ++stats_.bundles_interrupted;

@@ -36,6 +36,9 @@ class LocalMapper {
     // adjustment stops after its current iteration (and is skipped if it has not started), as
     // ORB-SLAM does. Cleared when the next keyframe's processing starts.
     void interrupt() { interrupt_.store(true); }
+    // True while the local adjustment's solve runs (without the map lock): a keyframe made now is
+    // mapped as soon as the solve has stopped, after its current iteration.
+    bool adjusting() const { return adjusting_.load(); }
     const LocalMapperStats& stats() const { return stats_; }
     // Drops the views kept for alignment (the recording is over). The caller holds the map lock.
     void release_views() { aligner_.release_all(map_); }
@@ -54,6 +57,7 @@ class LocalMapper {
     std::deque<data::PointId> recent_points_;
     LocalMapperStats stats_;
     std::atomic<bool> interrupt_{false};
+    std::atomic<bool> adjusting_{false};
 };
 
 }  // namespace blindnav::slam

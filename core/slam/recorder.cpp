@@ -22,8 +22,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       mapper_(ctx_, map_, aligning_),
       loop_closer_(ctx_, map_),
       tracker_(
-          ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); },
-          [this] { return options_.sequential || (!busy_.load() && queued() == 0); },
+          ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); }, [this] { return accepts_keyframe(); },
           [this] { mapper_.interrupt(); }, TrackerOptions::for_frame_rate(settings.fps)) {
     ctx_ = make_slam_context(settings, extractor_);
     ctx_.aligned_sigma = options_.aligned_observation_sigma;
@@ -38,6 +37,22 @@ Recorder::~Recorder() {
         thread_.join();
 }
 
+bool Recorder::accepts_keyframe() const {
+    // Threaded, a keyframe is taken when mapping is idle, and also while it runs its local
+    // adjustment if tracking has time to spare (FrameSlack); the keyframe then cuts the adjustment
+    // short. Waiting for mapping to be idle (as ORB-SLAM's monocular tracking does) let the tracker
+    // make a keyframe only every other frame on KITTI 07 at its own 10 Hz (69-73 against the
+    // sequential 125), since mapping takes longer than a frame: ATE 0.34-0.36 m. Taken during the
+    // adjustment: 118-126 keyframes and 0.253-0.260 m (issue 4's second note of 2026-12-20). Fed
+    // as fast as it takes them, the same with no slack rule took twice the time (the 30 fps
+    // benchmark's realtime 1.1-1.2 -> 0.6-0.66).
+    if (options_.sequential)
+        return true;
+    if (queued() > 0)
+        return false;
+    return !busy_.load() || (slack_.has_slack() && mapper_.adjusting());
+}
+
 std::size_t Recorder::queued() const {
     std::lock_guard lock(queue_mutex_);
     return queue_.size();
@@ -48,6 +63,11 @@ void Recorder::on_keyframe(data::KeyframeId id) {
         pending_.push_back(id);
         return;
     }
+    // Mapping takes a keyframe while its local adjustment runs (accepts_keyframe): that solve stops
+    // after its current iteration, and the keyframe is mapped next. Asked before the keyframe is
+    // queued, so that the ask is cleared when mapping starts on it and cannot cut its own
+    // adjustment short.
+    mapper_.interrupt();
     std::lock_guard lock(queue_mutex_);
     queue_.push_back(id);
 }
@@ -103,6 +123,7 @@ void Recorder::finish() {
 
 const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     const auto start = std::chrono::steady_clock::now();
+    slack_.started(start, stamp);
     Frame frame;
     frame.index = next_index_++;
     frame.stamp = stamp;
@@ -152,6 +173,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     for (data::KeyframeId id : pending_)
         map_keyframe(id);
     pending_.clear();
+    slack_.finished(std::chrono::steady_clock::now());
     return frames_.back();
 }
 

@@ -19,6 +19,7 @@
 #include "core/camera/camera_settings.hpp"
 #include "core/data/map.hpp"
 #include "core/feature/orb_extractor.hpp"
+#include "core/slam/frame_slack.hpp"
 #include "core/slam/local_mapper.hpp"
 #include "core/slam/loop_closer.hpp"
 #include "core/slam/slam_context.hpp"
@@ -97,6 +98,7 @@ class Recorder {
     void mapping_loop();
     void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
     std::size_t queued() const;
+    bool accepts_keyframe() const;  // whether mapping can take a keyframe now
 
     SlamContext ctx_;
     RecorderOptions options_;
@@ -114,10 +116,12 @@ class Recorder {
     std::vector<FrameRecord> frames_;
     std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;
+    FrameSlack slack_;  // whether the caller leaves tracking time between frames
 
-    // Keyframe ids waiting for mapping (a few at most: the tracker makes keyframes when mapping is
-    // idle). A mutex-guarded queue rather than a ring: pushing must never wait, since the mapping
-    // thread may itself be waiting for the tracker to finish its frame.
+    // Keyframe ids waiting for mapping (a few at most: see accepts_keyframe; only the timeout in
+    // Tracker::need_keyframe makes one while another waits). A mutex-guarded queue rather than a
+    // ring: pushing must never wait, since the mapping thread may itself be waiting for the tracker
+    // to finish its frame.
     mutable std::mutex queue_mutex_;
     std::deque<data::KeyframeId> queue_;
     std::atomic<bool> busy_{false}, stop_{false};

@@ -34,12 +34,12 @@ const char* to_string(TrackingState s) {
 }
 
 Tracker::Tracker(const SlamContext& context, data::Map& map,
-                 std::function<void(data::KeyframeId)> on_keyframe, std::function<bool()> mapping_idle,
+                 std::function<void(data::KeyframeId)> on_keyframe, std::function<bool()> mapping_accepts,
                  std::function<void()> interrupt_mapping, TrackerOptions options)
     : ctx_(context),
       map_(map),
       on_keyframe_(std::move(on_keyframe)),
-      mapping_idle_(std::move(mapping_idle)),
+      mapping_accepts_(std::move(mapping_accepts)),
       interrupt_mapping_(std::move(interrupt_mapping)),
       options_(options) {}
 
@@ -294,14 +294,14 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     }
     const std::uint64_t since = frame.index - last_keyframe_frame_;
     const bool timeout = since >= static_cast<std::uint64_t>(options_.max_frames_between_keyframes);
-    const bool idle = mapping_idle_();
+    const bool accepts = mapping_accepts_();
     const bool weak = inliers < 0.9 * ref_tracked && inliers > 15;
     const bool critical = inliers < 0.5 * ref_tracked;
     const bool spaced =
         since >= static_cast<std::uint64_t>(options_.min_frames_between_keyframes) || critical;
-    if (!idle && spaced && weak && interrupt_mapping_)
+    if (!accepts && spaced && weak && interrupt_mapping_)
         interrupt_mapping_();  // a keyframe is due: mapping's adjustment can wait
-    return (timeout || (idle && spaced)) && weak;
+    return (timeout || (accepts && spaced)) && weak;
 }
 
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {

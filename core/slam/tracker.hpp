@@ -50,10 +50,10 @@ struct TrackerOptions {
 
 class Tracker {
   public:
-    // `on_keyframe` receives each new keyframe (local mapping); `mapping_idle` says whether it can
+    // `on_keyframe` receives each new keyframe (local mapping); `mapping_accepts` says whether it can
     // take one now; `interrupt_mapping` asks it to finish soon, because a keyframe is wanted.
     Tracker(const SlamContext& context, data::Map& map, std::function<void(data::KeyframeId)> on_keyframe,
-            std::function<bool()> mapping_idle, std::function<void()> interrupt_mapping,
+            std::function<bool()> mapping_accepts, std::function<void()> interrupt_mapping,
             TrackerOptions options = {});
 
     TrackResult track(Frame frame);
@@ -77,7 +77,7 @@ class Tracker {
     const SlamContext& ctx_;
     data::Map& map_;
     std::function<void(data::KeyframeId)> on_keyframe_;
-    std::function<bool()> mapping_idle_;
+    std::function<bool()> mapping_accepts_;
     std::function<void()> interrupt_mapping_;
     TrackerOptions options_;
 

@@ -1,8 +1,10 @@
 // Record-mode SLAM against exact ground truth: the synthetic routes (rendered in memory), the real
 // KITTI 07 sequence (skipped with a message when ../shared is absent), and hard inputs.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -230,7 +232,8 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
     EXPECT_GE(static_cast<double>(r.tracked_after_init), 0.98 * static_cast<double>(r.frames_after_init));
     // Mapping now runs beside tracking (the local adjustment's solve releases the map, and is cut
     // short when the tracker wants a keyframe), so that recording keeps up with 30 fps. Threaded,
-    // keyframes come only when mapping is idle (43-48 here against 49-57 sequential). L measured
+    // keyframes came only when mapping was idle (43-48 here against 49-57 sequential); since mapping
+    // also takes them during its adjustment when tracking has time to spare, 49. L measured
     // 15-38 mm (0.14-0.36 %) before observations were aligned, 12 mm (0.11 %) since; over seeds 1-3
     // the first version of the alignment gave threaded L a median of 0.12 % (worst 0.29 %). Held at
     // 0.5 % (the bar is 0.15 %, not met on every seed).
@@ -253,6 +256,40 @@ TEST(SlamRecord, Kitti07First160) {
     // The bar is 0.28 m (ORB-SLAM3 here). Measured 0.336 m with keyframes at least 3 frames
     // apart (0.3 s at 10 Hz, 50 keyframes); 0.283 m since the spacing is counted in time (0.1 s,
     // 125 keyframes). Held at 0.30 m.
+    EXPECT_LE(r.ate_rmse, 0.30);
+}
+
+// The same sequence with mapping in its thread and the frames given at their own 10 Hz, as the
+// camera gave them: mapping takes longer than a frame here, so this is what the map gets when
+// mapping cannot keep up with a keyframe per frame.
+TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
+    const auto dir = test::shared_path("data/kitti07_first160");
+    if (dir.empty())
+        GTEST_SKIP() << "../shared/data/kitti07_first160 is absent: real-sequence check skipped";
+    const camera::CameraSettings cs = camera::load_camera_settings((dir / "camera.yaml").string());
+    std::vector<io::SequenceImage> images;
+    auto seq = io::open_image_sequence(dir.string());
+    while (auto img = seq->next())
+        images.push_back(std::move(*img));
+    ASSERT_FALSE(images.empty());
+    slam::Recorder rec(cs, {.sequential = false});
+    const auto start = std::chrono::steady_clock::now();
+    for (const io::SequenceImage& img : images) {
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>(img.t - images.front().t)));
+        rec.process(img.grey, Timestamp::from_seconds(img.t));
+    }
+    rec.finish();
+    const RecordRun r = summarize(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
+    std::cerr << "KITTI 07 threaded at 10 Hz: " << r.tracked << "/" << r.frames << " tracked, " << r.keyframes
+              << " keyframes, ATE " << r.ate_rmse << " m\n";
+    EXPECT_GE(static_cast<double>(r.tracked), 0.98 * static_cast<double>(r.frames));
+    // Mapping takes a keyframe during its local adjustment when tracking has time to spare
+    // (slam::Recorder::accepts_keyframe): measured 118-126 keyframes and 0.253-0.260 m. Waiting for
+    // mapping to be idle instead gave a keyframe every other frame at most (69-73) and 0.34-0.36 m.
+    // The bar is 0.28 m; held at 0.30 m, as the sequential run, since a threaded run also depends on
+    // the machine's load.
+    EXPECT_GE(r.keyframes, 95u);
     EXPECT_LE(r.ate_rmse, 0.30);
 }
 

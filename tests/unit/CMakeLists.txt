@@ -26,4 +26,5 @@ blindnav_test(test_daemon_config unit SOURCES test_daemon_config.cpp ../support/
 target_compile_definitions(test_daemon_config PRIVATE BLINDNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 blindnav_test(test_pose_graph unit SOURCES test_pose_graph.cpp LIBS blindnav_optimize)
 blindnav_test(test_floor_fit unit SOURCES test_floor_fit.cpp LIBS blindnav_guidance blindnav_session)
+blindnav_test(test_frame_slack unit SOURCES test_frame_slack.cpp LIBS blindnav_slam)
 blindnav_test(test_epipolar_candidates unit SOURCES test_epipolar_candidates.cpp LIBS blindnav_match)
