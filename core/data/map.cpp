@@ -151,6 +151,30 @@ void Map::erase_keyframe(KeyframeId kf_id) {
     }
 }
 
+void Map::retire_keyframe(KeyframeId kf_id, KeyframeId anchor_id) {
+    const Keyframe* kf = keyframe(kf_id);
+    const Keyframe* anchor = keyframe(anchor_id);
+    if (kf != nullptr && anchor != nullptr && kf_id != anchor_id)
+        retired_[kf_id] = {anchor_id, kf->world_to_camera() * anchor->world_to_camera().inverse()};
+    erase_keyframe(kf_id);
+}
+
+std::optional<Eigen::Isometry3d> Map::keyframe_pose(KeyframeId id) const {
+    Eigen::Isometry3d camera_from_current = Eigen::Isometry3d::Identity();
+    // Each step goes to a keyframe that existed when the last one was retired, so the chain ends;
+    // the bound only guards against a broken table.
+    for (std::size_t step = 0; step <= retired_.size(); ++step) {
+        if (const Keyframe* kf = keyframe(id))
+            return camera_from_current * kf->world_to_camera();
+        const auto r = retired_.find(id);
+        if (r == retired_.end())
+            return std::nullopt;
+        camera_from_current = camera_from_current * r->second.camera_from_anchor;
+        id = r->second.anchor;
+    }
+    return std::nullopt;
+}
+
 void Map::replace_point(PointId from, PointId to) {
     MapPoint* a = point(from);
     MapPoint* b = point(to);

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -40,6 +41,16 @@ class Map {
     void erase_observation(KeyframeId kf, PointId p);
     void erase_point(PointId p);
     void erase_keyframe(KeyframeId kf);
+    // Culls a redundant keyframe (erase_keyframe) and keeps its pose relative to `anchor`, a
+    // keyframe that stays: frames that were tracked against it are then placed through the anchor
+    // (as ORB-SLAM's spanning tree does), wherever adjustments move the anchor afterwards. Without
+    // it they kept their pose at tracking time, before later adjustments: KITTI 07 recorded
+    // threaded showed single frames 1-1.5 m off the path. Not stored in map files: only the
+    // recording's trajectory needs it.
+    void retire_keyframe(KeyframeId kf, KeyframeId anchor);
+    // World-to-camera of a keyframe, or of a retired one through its anchors; nullopt for one that
+    // is neither (never made, or erased without an anchor).
+    std::optional<Eigen::Isometry3d> keyframe_pose(KeyframeId kf) const;
     // Replaces point `from` by `to` in every keyframe that observes it.
     void replace_point(PointId from, PointId to);
 
@@ -65,6 +76,11 @@ class Map {
     std::unordered_map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
     std::unordered_map<PointId, std::unique_ptr<MapPoint>> points_;
     std::vector<KeyframeId> order_;
+    struct Retired {
+        KeyframeId anchor;
+        Eigen::Isometry3d camera_from_anchor;
+    };
+    std::unordered_map<KeyframeId, Retired> retired_;
     KeyframeId next_keyframe_ = 0;
     PointId next_point_ = 0;
 };

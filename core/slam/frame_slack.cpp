@@ -3,11 +3,14 @@
 namespace blindnav::slam {
 
 void FrameSlack::started(Clock::time_point now, Timestamp stamp) {
-    slack_ = false;
-    if (last_finished_ && last_stamp_) {
+    on_time_ = false;
+    last_waited_s_ = 0;
+    if (last_finished_ && last_stamp_ && stamp > *last_stamp_) {
         const double interval = stamp - *last_stamp_;
         const double waited = std::chrono::duration<double>(now - *last_finished_).count();
-        slack_ = interval > 0 && waited >= kMinShare * interval;
+        banked_s_ += waited;
+        last_waited_s_ = waited;
+        on_time_ = waited >= kMinShare * interval;
     }
     last_stamp_ = stamp;
     last_finished_.reset();
@@ -15,6 +18,10 @@ void FrameSlack::started(Clock::time_point now, Timestamp stamp) {
 
 void FrameSlack::finished(Clock::time_point now) {
     last_finished_ = now;
+}
+
+bool FrameSlack::has_slack(double needed_s) const {
+    return on_time_ && banked_s_ + last_waited_s_ >= needed_s;
 }
 
 }  // namespace blindnav::slam

@@ -35,6 +35,7 @@ LocalMapper::LocalMapper(const SlamContext& context, data::Map& map, bool align_
 void LocalMapper::process(data::KeyframeId id) {
     interrupt_.store(false);
     auto lock = map_.lock();
+    const auto locked_at = std::chrono::steady_clock::now();
     data::Keyframe* kf = map_.keyframe(id);
     if (kf == nullptr)
         return;
@@ -59,6 +60,7 @@ void LocalMapper::process(data::KeyframeId id) {
     if (align_)
         aligner_.align(map_, id, kf->best_covisible(kLocalWindow));
     const auto t2 = clock::now();
+    double unlocked_ms = 0;
     // Local bundle adjustment. The solve runs without the map lock, so that tracking goes on; the
     // result is written back under it (points and keyframes culled meanwhile are skipped).
     if (interrupt_.load()) {
@@ -67,9 +69,11 @@ void LocalMapper::process(data::KeyframeId id) {
         PreparedBundle bundle = prepare_local_bundle(id);
         lock.unlock();
         adjusting_.store(true);
+        const auto solve_start = clock::now();
         const bool solved = solve_bundle(ctx_, bundle, 5, &interrupt_);
         adjusting_.store(false);
         lock.lock();
+        unlocked_ms = ms(solve_start, clock::now());  // with the wait for tracking to let go
         if (interrupt_.load())
             ++stats_.bundles_interrupted;
         if (solved)
@@ -78,6 +82,7 @@ void LocalMapper::process(data::KeyframeId id) {
     const auto t3 = clock::now();
     cull_keyframes(id);
     const auto t4 = clock::now();
+    last_locked_ms_.store(ms(locked_at, t4) - unlocked_ms);
     stats_.triangulate_ms += ms(t0, t1);
     stats_.fuse_ms += ms(t1, t2);
     stats_.bundle_ms += ms(t2, t3);
@@ -259,7 +264,9 @@ void LocalMapper::cull_keyframes(data::KeyframeId current) {
                 ++redundant;
         }
         if (points > 0 && redundant > 0.9 * points) {
-            map_.erase_keyframe(nid);
+            // Anchored to the keyframe that shares most of its points (it always has one here).
+            const auto best = nb->best_covisible(1);
+            map_.retire_keyframe(nid, best.empty() ? current : best.front());
             ++stats_.keyframes_culled;
         }
     }

@@ -39,6 +39,9 @@ class LocalMapper {
     // True while the local adjustment's solve runs (without the map lock): a keyframe made now is
     // mapped as soon as the solve has stopped, after its current iteration.
     bool adjusting() const { return adjusting_.load(); }
+    // How long the last keyframe's processing held the map (all but the adjustment's solve), in ms:
+    // about what tracking waits for when mapping takes the next one.
+    double last_locked_ms() const { return last_locked_ms_.load(); }
     const LocalMapperStats& stats() const { return stats_; }
     // Drops the views kept for alignment (the recording is over). The caller holds the map lock.
     void release_views() { aligner_.release_all(map_); }
@@ -58,6 +61,7 @@ class LocalMapper {
     LocalMapperStats stats_;
     std::atomic<bool> interrupt_{false};
     std::atomic<bool> adjusting_{false};
+    std::atomic<double> last_locked_ms_{0};
 };
 
 }  // namespace blindnav::slam

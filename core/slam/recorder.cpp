@@ -39,18 +39,20 @@ Recorder::~Recorder() {
 
 bool Recorder::accepts_keyframe() const {
     // Threaded, a keyframe is taken when mapping is idle, and also while it runs its local
-    // adjustment if tracking has time to spare (FrameSlack); the keyframe then cuts the adjustment
-    // short. Waiting for mapping to be idle (as ORB-SLAM's monocular tracking does) let the tracker
-    // make a keyframe only every other frame on KITTI 07 at its own 10 Hz (69-73 against the
-    // sequential 125), since mapping takes longer than a frame: ATE 0.34-0.36 m. Taken during the
-    // adjustment: 118-126 keyframes and 0.253-0.260 m (issue 4's second note of 2026-12-20). Fed
-    // as fast as it takes them, the same with no slack rule took twice the time (the 30 fps
-    // benchmark's realtime 1.1-1.2 -> 0.6-0.66).
+    // adjustment if tracking has banked the time the keyframe will cost it (FrameSlack); the
+    // keyframe then cuts the adjustment short. Waiting for mapping to be idle (as ORB-SLAM's
+    // monocular tracking does) let the tracker make a keyframe only every other frame on KITTI 07 at
+    // its own 10 Hz (69-73 against the sequential 125), since mapping takes longer than a frame:
+    // ATE 0.34-0.36 m. Taken during the adjustment: 116-135 keyframes and 0.23-0.29 m (median 0.263
+    // over 21 runs; issue 4's second note of 2026-12-20). Taken whenever tracking had a quarter of a
+    // frame to spare, a 30 fps camera fell behind (the 800-frame route took 48 s for 27 s of frames,
+    // against 31 s), and frames handed over as fast as taken took twice the time.
     if (options_.sequential)
         return true;
     if (queued() > 0)
         return false;
-    return !busy_.load() || (slack_.has_slack() && mapper_.adjusting());
+    // Taking it costs tracking about as long as mapping last held the map.
+    return !busy_.load() || (mapper_.adjusting() && slack_.has_slack(mapper_.last_locked_ms() / 1000));
 }
 
 std::size_t Recorder::queued() const {
@@ -63,6 +65,7 @@ void Recorder::on_keyframe(data::KeyframeId id) {
         pending_.push_back(id);
         return;
     }
+    slack_.spend();
     // Mapping takes a keyframe while its local adjustment runs (accepts_keyframe): that solve stops
     // after its current iteration, and the keyframe is mapped next. Asked before the keyframe is
     // queued, so that the ask is cleared when mapping starts on it and cannot cut its own
@@ -183,9 +186,9 @@ std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory() cons
     for (const FrameRecord& f : frames_) {
         if (f.state != TrackingState::ok)
             continue;
-        const data::Keyframe* ref = map_.keyframe(f.reference);
-        const Eigen::Isometry3d tcw =
-            ref != nullptr ? f.camera_from_reference * ref->world_to_camera() : f.world_to_camera;
+        // Through the reference's final pose, or its anchor's if it was culled (Map::retire_keyframe).
+        const std::optional<Eigen::Isometry3d> ref = map_.keyframe_pose(f.reference);
+        const Eigen::Isometry3d tcw = ref ? f.camera_from_reference * *ref : f.world_to_camera;
         out.emplace_back(f.stamp, tcw.inverse());
     }
     return out;
