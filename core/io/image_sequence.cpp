@@ -25,8 +25,13 @@ struct ListedImage {
     fs::path file;
 };
 
-// 8-bit grey, and BGR when the image has colour, from an image of 1, 3 or 4 channels of any depth.
-void to_grey_and_colour(cv::Mat image, SequenceImage* out) {
+// 8-bit grey, and BGR when `keep_colour` and the image has colour, from an image of 1, 3 or 4
+// channels of any depth. Grey is always converted from the colour (cv::cvtColor), never decoded as
+// grey: libpng's grey conversion rounds differently (one level on about half the pixels of a
+// rendered route), and that alone moved a synthetic route's map from 7.3 to 17.3 mm (L seed 1), so
+// the same images must give the same grey whether read from a folder, with or without colour, or
+// handed over in memory as `blindnav eval routes` does.
+void to_grey_and_colour(cv::Mat image, bool keep_colour, SequenceImage* out) {
     if (image.depth() != CV_8U) {
         // 16-bit PNGs and the like: scaled to 8 bits as imread's grey mode does.
         image.convertTo(image, CV_8U, image.depth() == CV_16U ? 1.0 / 256 : 1.0);
@@ -35,11 +40,12 @@ void to_grey_and_colour(cv::Mat image, SequenceImage* out) {
         out->grey = image;
         return;
     }
+    cv::Mat bgr = image;
     if (image.channels() == 4)
-        cv::cvtColor(image, out->bgr, cv::COLOR_BGRA2BGR);
-    else
-        out->bgr = image;
-    cv::cvtColor(out->bgr, out->grey, cv::COLOR_BGR2GRAY);
+        cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+    cv::cvtColor(bgr, out->grey, cv::COLOR_BGR2GRAY);
+    if (keep_colour)
+        out->bgr = bgr;
 }
 
 // Image files named in an index (or found in a folder), read one at a time.
@@ -53,27 +59,18 @@ class ListedSequence final : public ImageSequence {
             return std::nullopt;
         }
         const ListedImage& item = images_[cursor_++];
-        if (colour_)
-            return read_colour(item);
-        cv::Mat grey = cv::imread(item.file.string(), cv::IMREAD_GRAYSCALE);
-        if (grey.empty()) {
+        // Any depth and channel count, EXIF orientation applied (IMREAD_UNCHANGED would skip it).
+        cv::Mat image = cv::imread(item.file.string(), cv::IMREAD_ANYCOLOR | cv::IMREAD_ANYDEPTH);
+        if (image.empty())
             throw Error(item.file.string() + ": missing or unreadable image");
-        }
-        return SequenceImage{item.t, std::move(grey), {}, item.file.string()};
+        SequenceImage out{item.t, {}, {}, item.file.string()};
+        to_grey_and_colour(image, colour_, &out);
+        return out;
     }
     std::size_t size() const override { return images_.size(); }
     SequenceLayout layout() const override { return layout_; }
 
   private:
-    static SequenceImage read_colour(const ListedImage& item) {
-        cv::Mat image = cv::imread(item.file.string(), cv::IMREAD_UNCHANGED);
-        if (image.empty())
-            throw Error(item.file.string() + ": missing or unreadable image");
-        SequenceImage out{item.t, {}, {}, item.file.string()};
-        to_grey_and_colour(image, &out);
-        return out;
-    }
-
     std::vector<ListedImage> images_;
     SequenceLayout layout_;
     std::size_t cursor_ = 0;
@@ -112,9 +109,7 @@ class VideoSequence final : public ImageSequence {
         }
         last_t_ = t;
         SequenceImage out{t, {}, {}, path_ + ":frame " + std::to_string(index_++)};
-        to_grey_and_colour(frame, &out);
-        if (!colour_)
-            out.bgr.release();
+        to_grey_and_colour(frame, colour_, &out);
         return out;
     }
     std::size_t size() const override { return count_; }

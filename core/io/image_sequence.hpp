@@ -23,8 +23,8 @@ const char* to_string(SequenceLayout layout);
 
 struct SequenceOptions {
     double fps = 0;  // for image folders (required there) and videos without container stamps
-    // Also keep the colour image (for the detector, trained on colour). The grey image is then
-    // converted from it (cv::cvtColor) rather than decoded as grey: the two can differ by one level.
+    // Also keep the colour image (for the detector, trained on colour). The grey image is the same
+    // either way: converted from the colour with cv::cvtColor, as the synthetic routes are.
     bool colour = false;
 };
 

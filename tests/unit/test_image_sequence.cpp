@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/common/error.hpp"
@@ -121,6 +122,45 @@ TEST(ImageSequence, VideoFile) {
         EXPECT_NEAR(img->grey.at<uchar>(10, 10), 10 + 20 * i, 3);  // MJPEG is lossy
     }
     EXPECT_FALSE(seq->next().has_value());
+}
+
+// The grey image a folder gives is the colour image converted by cv::cvtColor, as the synthetic
+// routes hand theirs over in memory, and it does not change when the colour is kept too: libpng's
+// own grey conversion rounds otherwise on many pixels, and that alone changed a synthetic map.
+TEST(ImageSequence, GreyIsConvertedFromColourWithOrWithoutColourKept) {
+    test::TempDir dir;
+    fs::create_directories(dir.path() / "rgb");
+    cv::RNG rng(7);
+    cv::Mat colour(48, 64, CV_8UC3), with_alpha(48, 64, CV_8UC4), deep(48, 64, CV_16UC1);
+    rng.fill(colour, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(with_alpha, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(deep, cv::RNG::UNIFORM, 0, 65536);
+    cv::imwrite(dir.file("rgb/0.png"), colour);
+    cv::imwrite(dir.file("rgb/1.png"), with_alpha);
+    cv::imwrite(dir.file("rgb/2.png"), deep);
+    std::ofstream(dir.file("rgb.txt")) << "0.0 rgb/0.png\n0.1 rgb/1.png\n0.2 rgb/2.png\n";
+    cv::Mat grey0, grey1, grey2;
+    cv::cvtColor(colour, grey0, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(with_alpha, grey1, cv::COLOR_BGRA2GRAY);
+    deep.convertTo(grey2, CV_8U, 1.0 / 256);
+    const std::vector<cv::Mat> expected = {grey0, grey1, grey2};
+    // The case this guards: decoding as grey disagrees with the conversion on random colours.
+    ASSERT_GT(cv::norm(cv::imread(dir.file("rgb/0.png"), cv::IMREAD_GRAYSCALE), grey0, cv::NORM_INF), 0);
+    for (const bool keep_colour : {false, true}) {
+        auto seq = open_image_sequence(dir.path().string(), {.colour = keep_colour});
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+            auto img = seq->next();
+            ASSERT_TRUE(img.has_value()) << i;
+            ASSERT_EQ(img->grey.type(), CV_8UC1) << i;
+            EXPECT_EQ(cv::norm(img->grey, expected[i], cv::NORM_INF), 0)
+                << "image " << i << " colour " << keep_colour;
+            // Colour only when asked for and when the image has it.
+            EXPECT_EQ(!img->bgr.empty(), keep_colour && i < 2) << i;
+            if (!img->bgr.empty()) {
+                EXPECT_EQ(img->bgr.type(), CV_8UC3);
+            }
+        }
+    }
 }
 
 TEST(ImageSequence, MissingImageIsAnErrorNamingIt) {
