@@ -43,8 +43,8 @@ bool Recorder::accepts_keyframe() const {
     // keyframe then cuts the adjustment short. Waiting for mapping to be idle (as ORB-SLAM's
     // monocular tracking does) let the tracker make a keyframe only every other frame on KITTI 07 at
     // its own 10 Hz (69-73 against the sequential 125), since mapping takes longer than a frame:
-    // ATE 0.34-0.36 m. Taken during the adjustment: 116-136 keyframes and 0.23-0.32 m (median 0.264
-    // over 10 runs; issue 4's second note of 2026-12-20). Taken whenever tracking had a quarter of a
+    // ATE 0.34-0.36 m. Taken during the adjustment: 113-138 keyframes and 0.245-0.305 m (median
+    // 0.269 over 40 runs; issue 4's third note of 2026-12-20). Taken whenever tracking had a quarter of a
     // frame to spare, a 30 fps camera fell behind (the 800-frame route took 48 s for 27 s of frames,
     // against 31 s), and frames handed over as fast as taken took twice the time.
     if (options_.sequential)

@@ -291,15 +291,17 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
 #endif
     EXPECT_GE(static_cast<double>(r.tracked), 0.98 * static_cast<double>(r.frames));
     // Mapping takes a keyframe during its local adjustment when tracking has time to spare
-    // (slam::Recorder::accepts_keyframe): measured 116-136 keyframes and 0.232-0.318 m (median
-    // 0.264 over 10 runs). Waiting for mapping to be idle instead gave a keyframe every other frame
-    // at most (69-73) and 0.34-0.36 m: the keyframe count is what tells the two apart. Before culled
-    // keyframes' frames were placed through their anchors (data::Map::retire_keyframe), 2 of 19
-    // runs had such frames 1-1.5 m off the path (ATE 0.51 and 3.06 m). Since then, one run of this
-    // test gave 0.568 m (116 keyframes), not diagnosed yet, against 0.232-0.318 in 18 CLI runs. The
-    // bar is 0.28 m, met by the median, not by every run; held at 0.75 m, which still fails a map
-    // broken as the 3.06 m one was.
-    EXPECT_GE(r.keyframes, 95u);
+    // (slam::Recorder::accepts_keyframe). Measured (issue 4's third note of 2026-12-20): 40 CLI runs
+    // 113-138 keyframes and 0.245-0.305 m (median 0.269); 25 more with another process keeping one
+    // core busy, 94-132 keyframes and 0.238-0.312 m; 25 runs of this test 124-138 keyframes and
+    // 0.255-0.302 m. Waiting for mapping to be idle instead gave a keyframe every other frame at
+    // most (69-73) and 0.34-0.36 m: the keyframe count tells the two apart, held at 88 so that a
+    // busy machine does not fail it. Before culled keyframes' frames were placed through their
+    // anchors (data::Map::retire_keyframe), 2 of 19 runs had such frames 1-1.5 m off the path (ATE
+    // 0.51 and 3.06 m). One run of this test gave 0.568 m (116 keyframes) soon after, and none of
+    // the 90 since went over 0.32 m; not diagnosed. The bar is 0.28 m, met by the median, not by
+    // every run; held at 0.75 m, which still fails a map broken as the 3.06 m one was.
+    EXPECT_GE(r.keyframes, 88u);
     EXPECT_LE(r.ate_rmse, 0.75);
 }
 

@@ -43,6 +43,7 @@ struct EvalRoutesArgs {
     bool no_photos = false, threaded = false, truth_check = false, localize = false;
     int features = 0;  // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
+    int grey_jitter = 0;  // 0: off; else the seed of a one-level perturbation of each frame
     RecorderResearchArgs research;
 };
 
@@ -127,6 +128,16 @@ LocalizationRun localize_navigate_pass(sim::Simulation& simulation, const camera
     return out;
 }
 
+// One grey level added to a pseudo-random half of the pixels, drawn from `jitter` and the frame:
+// far below the renderer's sensor noise (2 levels), yet a rounding difference of this size moved L
+// seed 1 from 7.3 to 17.3 mm. Runs with a few jitters show how much of one run's ATE is luck.
+void add_grey_jitter(cv::Mat& grey, std::uint64_t jitter, std::size_t frame) {
+    cv::Mat bit(grey.size(), CV_8U);
+    cv::RNG rng(jitter * 1000003ULL + frame);
+    rng.fill(bit, cv::RNG::UNIFORM, 0, 2);
+    cv::add(grey, bit, grey);  // saturates at 255
+}
+
 RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
                      const EvalRoutesArgs& a) {
     sim::SceneSpec spec;
@@ -152,6 +163,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     for (std::size_t i = 0; i < n; ++i) {
         const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
         cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
+        if (a.grey_jitter > 0)
+            add_grey_jitter(grey, static_cast<std::uint64_t>(a.grey_jitter), i);
         const slam::FrameRecord& fr = recorder.process(grey, Timestamp::from_seconds(f.t));
         if (fr.state == slam::TrackingState::ok) {
             ++r.tracked;
@@ -281,6 +294,7 @@ void run(const EvalRoutesArgs& a) {
                                    {"aligned_sigma", a.research.aligned_sigma},
                                    {"shared_view_deg", a.research.shared_view_deg},
                                    {"supersampling", a.supersampling},
+                                   {"grey_jitter", a.grey_jitter},
                                    {"textures", photos.empty() ? "procedural" : "photos"}};
     for (const std::string& route : a.routes) {
         const auto& v = shares[route];
@@ -326,6 +340,10 @@ void add_eval_routes(CLI::App* eval) {
            "--supersampling", a->supersampling,
            "render the colour at N times the resolution and average it down (default 2, as blindnav sim)")
         ->check(CLI::Range(1, 4));
+    cmd->add_option("--grey-jitter", a->grey_jitter,
+                    "add one grey level to a pseudo-random half of each frame's pixels, drawn from this seed "
+                    "(0: off): how much of a run's ATE is luck")
+        ->check(CLI::Range(0, 1000000));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
     add_recorder_research_options(cmd, a->research);
