@@ -59,4 +59,12 @@ void CameraEffects::apply(cv::Mat& bgr, const Eigen::Vector3d& w, std::uint64_t 
     }
 }
 
+void add_grey_jitter(cv::Mat& grey, std::uint64_t jitter, std::uint64_t frame_index) {
+    CV_Assert(grey.type() == CV_8UC1);
+    cv::Mat bit(grey.size(), CV_8UC1);
+    cv::RNG rng(jitter * 1000003ULL + frame_index);
+    rng.fill(bit, cv::RNG::UNIFORM, 0, 2);
+    cv::add(grey, bit, grey);
+}
+
 }  // namespace blindnav::sim

@@ -35,4 +35,10 @@ class CameraEffects {
     cv::Mat blurred_;  // scratch
 };
 
+// One grey level added to a pseudo-random half of the pixels of an 8-bit grey image (saturating),
+// drawn from `jitter` and `frame_index`: far below the sensor noise, yet a rounding difference of
+// this size moved a synthetic map by 2.4x. `blindnav eval routes --grey-jitter` uses it to show how
+// much of one run's ATE is luck.
+void add_grey_jitter(cv::Mat& grey, std::uint64_t jitter, std::uint64_t frame_index);
+
 }  // namespace blindnav::sim

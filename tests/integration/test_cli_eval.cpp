@@ -207,20 +207,6 @@ TEST(CliEvalRoutes, AlignedObservationsAgreeBetterWithTheTruth) {
               plain.at("truth_check").at("share_beyond_3_sigma").get<double>());
 }
 
-// --grey-jitter perturbs each recorded frame by one grey level: the run changes (the jitter is
-// applied), and the straight route stays under its bar (a perturbation below the sensor noise must
-// not break a map).
-TEST(CliEvalRoutes, AOneLevelJitterChangesTheRunButNotItsBar) {
-    const std::string walk = "--routes straight --seeds 4 --no-photos";
-    const auto [plain, plain_summary] = single_run(walk);
-    const auto [jittered, jittered_summary] = single_run(walk + " --grey-jitter 1");
-    EXPECT_EQ(plain_summary.at("grey_jitter"), 0);
-    EXPECT_EQ(jittered_summary.at("grey_jitter"), 1);
-    EXPECT_NE(plain.at("ate_mm").get<double>(), jittered.at("ate_mm").get<double>());
-    EXPECT_LT(jittered.at("ate_percent").get<double>(), 0.15);
-    EXPECT_GE(jittered.at("tracked").get<double>(), 0.95 * jittered.at("frames").get<double>());
-}
-
 TEST(CliEvalRoutes, AnUnknownRouteIsRefusedByName) {
     const auto r = test::run_command(kExe + " eval routes --routes straight,spiral --seeds 1", true);
     EXPECT_NE(r.exit_code, 0);

@@ -22,6 +22,7 @@
 #include "core/io/trajectory_io.hpp"
 #include "core/place/map_places.hpp"
 #include "core/session/route_session.hpp"
+#include "core/sim/camera_effects.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/aligned_error_model.hpp"
@@ -128,16 +129,6 @@ LocalizationRun localize_navigate_pass(sim::Simulation& simulation, const camera
     return out;
 }
 
-// One grey level added to a pseudo-random half of the pixels, drawn from `jitter` and the frame:
-// far below the renderer's sensor noise (2 levels), yet a rounding difference of this size moved L
-// seed 1 from 7.3 to 17.3 mm. Runs with a few jitters show how much of one run's ATE is luck.
-void add_grey_jitter(cv::Mat& grey, std::uint64_t jitter, std::size_t frame) {
-    cv::Mat bit(grey.size(), CV_8U);
-    cv::RNG rng(jitter * 1000003ULL + frame);
-    rng.fill(bit, cv::RNG::UNIFORM, 0, 2);
-    cv::add(grey, bit, grey);  // saturates at 255
-}
-
 RunResult record_one(const std::string& route, std::uint64_t seed, const std::string& photos,
                      const EvalRoutesArgs& a) {
     sim::SceneSpec spec;
@@ -164,7 +155,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
         cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
         if (a.grey_jitter > 0)
-            add_grey_jitter(grey, static_cast<std::uint64_t>(a.grey_jitter), i);
+            sim::add_grey_jitter(grey, static_cast<std::uint64_t>(a.grey_jitter), i);
         const slam::FrameRecord& fr = recorder.process(grey, Timestamp::from_seconds(f.t));
         if (fr.state == slam::TrackingState::ok) {
             ++r.tracked;
