@@ -332,8 +332,8 @@ void add_eval_routes(CLI::App* eval) {
            "render the colour at N times the resolution and average it down (default 2, as blindnav sim)")
         ->check(CLI::Range(1, 4));
     cmd->add_option("--grey-jitter", a->grey_jitter,
-                    "add one grey level to a pseudo-random half of each frame's pixels, drawn from this seed "
-                    "(0: off): how much of a run's ATE is luck")
+                    "add one grey level to a pseudo-random half of each recorded frame's pixels (not the "
+                    "navigate pass's), drawn from this seed (0: off): how much of a run's ATE is luck")
         ->check(CLI::Range(0, 1000000));
     cmd->add_option("--features", a->features, "ORB features per frame (default: the camera default)")
         ->check(CLI::Range(100, 10000));
