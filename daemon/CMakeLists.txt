@@ -12,3 +12,7 @@ target_link_libraries(blindnav_daemon
 
 add_executable(blindnavd main.cpp)
 target_link_libraries(blindnavd PRIVATE blindnav_daemon CLI11::CLI11 PkgConfig::SYSTEMD)
+# nlohmann/json (header-only, large) reaches most of the daemon's files through its headers; parsed
+# once per target instead of once per file.
+target_precompile_headers(blindnav_daemon PRIVATE <nlohmann/json.hpp> <opencv2/core.hpp> <Eigen/Core>
+                          <Eigen/Geometry>)

@@ -9,23 +9,26 @@ add_dependencies(test_cli_sim blindnav)
 # The map file fuzzer (clang-14 libFuzzer), bounded to 30 s; skipped when clang is not installed.
 add_test(NAME fuzz_map_file COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${CMAKE_BINARY_DIR}/fuzz 30)
 set_tests_properties(fuzz_map_file PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)
-blindnav_test(test_slam_record integration SERIAL "SlamRecord.Threaded*" SOURCES test_slam_record.cpp
-              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile opencv_imgproc)
-blindnav_test(test_localize integration WHOLE SOURCES test_localize.cpp
-              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile blindnav_place blindnav_guidance
+blindnav_test(test_slam_record integration SERIAL "SlamRecord.Threaded*" MAKES_ROUTE_MAPS "Routes/SyntheticRoute.*"
+              SOURCES test_slam_record.cpp
+              LIBS blindnav_test_routes blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile
+                   opencv_imgproc)
+blindnav_test(test_localize integration WHOLE ROUTE_MAPS SOURCES test_localize.cpp
+              LIBS blindnav_test_routes blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_mapfile blindnav_place blindnav_guidance
                    blindnav_session opencv_imgproc)
 blindnav_test(test_cli_record_verify integration WHOLE SOURCES test_cli_record_verify.cpp LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(test_cli_record_verify PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_record_verify blindnav)
 blindnav_test(test_guidance_routes integration SOURCES test_guidance_routes.cpp ../support/guidance_score.cpp
               LIBS blindnav_guidance blindnav_sim)
-blindnav_test(test_localize_routes integration SOURCES test_localize_routes.cpp ../support/guidance_score.cpp
-              LIBS blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_place blindnav_guidance
+blindnav_test(test_localize_routes integration ROUTE_MAPS
+              SOURCES test_localize_routes.cpp ../support/guidance_score.cpp
+              LIBS blindnav_test_routes blindnav_slam blindnav_sim blindnav_eval blindnav_io blindnav_place blindnav_guidance
                    opencv_imgproc)
 blindnav_test(test_detector_models integration SOURCES test_detector_models.cpp LIBS blindnav_detect opencv_imgcodecs)
 target_compile_definitions(test_detector_models PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
-blindnav_test(test_obstacles integration SOURCES test_obstacles.cpp
-              LIBS blindnav_session blindnav_slam blindnav_sim blindnav_detect blindnav_place blindnav_mapfile
+blindnav_test(test_obstacles integration ROUTE_MAPS SOURCES test_obstacles.cpp
+              LIBS blindnav_test_routes blindnav_session blindnav_slam blindnav_sim blindnav_detect blindnav_place blindnav_mapfile
                    blindnav_guidance opencv_imgproc)
 target_compile_definitions(test_obstacles PRIVATE BLINDNAV_MANIFEST="${CMAKE_SOURCE_DIR}/models/manifest.json")
 blindnav_test(test_cli_detect integration SOURCES test_cli_detect.cpp LIBS nlohmann_json::nlohmann_json)

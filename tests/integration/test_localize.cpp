@@ -17,6 +17,7 @@
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
 #include "core/slam/recorder.hpp"
+#include "tests/support/recorded_route.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace blindnav {
@@ -43,25 +44,14 @@ class Localize : public ::testing::Test {
   protected:
     static void SetUpTestSuite() {
         photos_ = new sim::PhotoLibrary(sim::load_photos(test::shared_path("photos").string()));
-        sim_ = new sim::Simulation(scene("straight", 3), {}, *photos_);
+        sim_ = new sim::Simulation(test::route_scene("straight"), {}, *photos_);
         settings_ = new camera::CameraSettings();
         settings_->camera = sim_->camera().pinhole();
-        slam::Recorder rec(*settings_, {.sequential = true});
-        io::Trajectory gt, est;
-        for (std::size_t i = 0; i < sim_->frame_count(sim::Pass::record); ++i) {
-            const sim::RenderedFrame f = sim_->frame(sim::Pass::record, i);
-            rec.process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
-            gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
-        }
-        rec.finish();
-        for (const auto& [stamp, pose] : rec.trajectory())
-            est.push_back({stamp.seconds(), pose});
-        // The record pass's own alignment maps map coordinates to the ground truth.
-        map_to_world_ = new Sim3(eval::absolute_trajectory_error(gt, est, {}).alignment);
-        rec.map().drop_unmatched_features();
-        const place::Vocabulary vocabulary = place::train_vocabulary(rec.map());
-        bytes_ = new std::vector<std::uint8_t>(mapfile::encode(
-            *settings_, rec.map(), {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}}));
+        // The record pass's map (tests/support/recorded_route.hpp) and its own alignment, which maps
+        // map coordinates to the ground truth.
+        test::RecordedRoute recorded = test::recorded_route("straight", *sim_);
+        map_to_world_ = new Sim3(recorded.map_to_world);
+        bytes_ = new std::vector<std::uint8_t>(std::move(recorded.map_file));
     }
     static void TearDownTestSuite() {
         delete bytes_;

@@ -10,12 +10,12 @@
 #include "core/eval/trajectory_error.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/guidance/ground_frame.hpp"
+#include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
-#include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
-#include "core/slam/recorder.hpp"
 #include "tests/support/guidance_score.hpp"
+#include "tests/support/recorded_route.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace blindnav {
@@ -44,39 +44,31 @@ cv::Mat grey_of(const cv::Mat& bgr) {
 }
 
 TEST_P(LocalizeRoute, TheNavigatePassIsLocalizedInTheRecordedMap) {
-    sim::SceneSpec spec;
-    spec.name = GetParam().route;
-    spec.route = sim::named_route(GetParam().route);
-    spec.seed = 3;
-    sim::Simulation sim(spec, {}, sim::load_photos(test::shared_path("photos").string()));
-    camera::CameraSettings settings;
-    settings.camera = sim.camera().pinhole();
-    slam::Recorder rec(settings, {.sequential = true});
-    io::Trajectory gt, est;
-    for (std::size_t i = 0; i < sim.frame_count(sim::Pass::record); ++i) {
-        const sim::RenderedFrame f = sim.frame(sim::Pass::record, i);
-        rec.process(grey_of(f.bgr), Timestamp::from_seconds(f.t));
-        gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
-    }
-    rec.finish();
-    for (const auto& [stamp, pose] : rec.trajectory())
-        est.push_back({stamp.seconds(), pose});
-    const Sim3 map_to_world = eval::absolute_trajectory_error(gt, est, {}).alignment;
-    rec.map().drop_unmatched_features();
-    slam::Localizer localizer(settings, rec.map(), place::train_vocabulary(rec.map()));
+    const std::string route = GetParam().route;
+    sim::Simulation sim(test::route_scene(route), {}, sim::load_photos(test::shared_path("photos").string()));
+    const test::RecordedRoute recorded = test::recorded_route(route, sim);
+    const Sim3& map_to_world = recorded.map_to_world;
+    const mapfile::RouteMap stored =
+        mapfile::decode(recorded.map_file.data(), recorded.map_file.size(), route);
+    const camera::CameraSettings& settings = stored.settings;
+    const data::Map& map = *stored.map;
+    slam::Localizer localizer(settings, map,
+                              place::Vocabulary::deserialize(
+                                  stored.extra_sections.at(mapfile::tag(place::kVocabularySection)), route));
+    const auto& sim_truth = sim.samples(sim::Pass::record);
 
     // Guidance on the pipeline: the route from the map's keyframes, its floor and eye-height scale.
     std::string why;
-    const auto ground = guidance::ground_frame_from_eye_height(rec.map(), 1.6, &why);  // the walker's eyes
+    const auto ground = guidance::ground_frame_from_eye_height(map, 1.6, &why);  // the walker's eyes
     ASSERT_TRUE(ground.has_value()) << why;
     std::vector<Eigen::Vector2d> route_points;
-    for (data::KeyframeId id : rec.map().keyframes_in_order())
-        route_points.push_back(ground->to_ground(rec.map().keyframe(id)->centre()));
+    for (data::KeyframeId id : map.keyframes_in_order())
+        route_points.push_back(ground->to_ground(map.keyframe(id)->centre()));
     guidance::Guide pipeline_guide(guidance::Route(route_points), *ground);
     // Beside it, the same on the ground-truth poses (the route from the record pass's true centres).
     std::vector<Eigen::Vector2d> true_points;
-    for (std::size_t i = 0; i < gt.size(); i += 6)
-        true_points.push_back(geometry::to_ground(gt[i].camera_to_world.translation()));
+    for (std::size_t i = 0; i < sim_truth.size(); i += 6)
+        true_points.push_back(geometry::to_ground(sim_truth[i].camera_to_world.translation()));
     guidance::Guide truth_guide(guidance::Route(true_points), guidance::GroundFrame::world_y_up());
     guidance::CuePolicy pipeline_cues, truth_cues;
     test::GuidanceScore pipeline_score(sim.recorded_path().length()),

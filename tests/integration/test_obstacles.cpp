@@ -13,18 +13,15 @@
 
 #include "core/detect/detector.hpp"
 #include "core/detect/model_manifest.hpp"
-#include "core/eval/trajectory_error.hpp"
 #include "core/feature/orb_extractor.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/guidance/obstacle_depth.hpp"
 #include "core/guidance/obstacle_tracks.hpp"
 #include "core/mapfile/map_file.hpp"
-#include "core/place/map_places.hpp"
 #include "core/session/navigation_session.hpp"
 #include "core/session/route_session.hpp"
-#include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
-#include "core/slam/recorder.hpp"
+#include "tests/support/recorded_route.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace blindnav {
@@ -103,31 +100,18 @@ RouteOutcome measure_route(const std::string& route, const std::string& model_di
     RouteOutcome out;
     Tally& pipeline = out.pipeline;
     Tally& truth = out.truth;
-    sim::SceneSpec spec;
-    spec.name = route;
-    spec.route = sim::named_route(route);
-    spec.seed = 3;
-    sim::Simulation sim(spec, {}, sim::load_photos(photos_dir));
+    sim::Simulation sim(test::route_scene(route), {}, sim::load_photos(photos_dir));
     camera::CameraSettings settings;
     settings.camera = sim.camera().pinhole();
 
-    // Record the map, store it, load it as the daemon would.
-    slam::Recorder rec(settings, {.sequential = true});
-    cv::Mat grey;
-    std::vector<Eigen::Vector2d> true_route;
-    for (std::size_t i = 0; i < sim.frame_count(sim::Pass::record); ++i) {
-        const sim::RenderedFrame f = sim.frame(sim::Pass::record, i);
-        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
-        rec.process(grey, Timestamp::from_seconds(f.t));
-        if (i % 6 == 0)
-            true_route.push_back(geometry::to_ground(f.camera_to_world.translation()));
-    }
-    rec.finish();
-    rec.map().drop_unmatched_features();
+    // The route's map (tests/support/recorded_route.hpp), stored and loaded as the daemon would.
     test::TempDir dir;
-    const place::Vocabulary vocabulary = place::train_vocabulary(rec.map());
-    mapfile::save(dir.file("route.map"), settings, rec.map(),
-                  {{mapfile::tag(place::kVocabularySection), vocabulary.serialize()}});
+    mapfile::write_atomically(dir.file("route.map"), test::recorded_route(route, sim).map_file);
+    std::vector<Eigen::Vector2d> true_route;
+    const auto& record_truth = sim.samples(sim::Pass::record);
+    for (std::size_t i = 0; i < record_truth.size(); i += 6)
+        true_route.push_back(geometry::to_ground(record_truth[i].camera_to_world.translation()));
+    cv::Mat grey;
     const auto loaded = session::load_map(dir.file("route.map"), settings);
     session::NavigationSession navigation(*loaded,
                                           session::route_geometry(*loaded->file.map, 1.6, false, route));

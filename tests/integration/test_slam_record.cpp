@@ -16,6 +16,7 @@
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/recorder.hpp"
+#include "tests/support/recorded_route.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace blindnav {
@@ -35,6 +36,8 @@ struct RecordRun {
     double ate_rmse = 0;
     double length_m = 0;
     std::size_t keyframes = 0;
+    camera::CameraSettings settings;
+    Sim3 map_to_world;  // the ATE's alignment
 };
 
 camera::CameraSettings settings_for(const sim::Simulation& s) {
@@ -61,6 +64,7 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     }
     const auto ate = eval::absolute_trajectory_error(gt, to_trajectory(rec.trajectory()), {});
     r.ate_rmse = ate.stats.rmse;
+    r.map_to_world = ate.alignment;
     r.keyframes = rec.map().keyframe_count();
     return r;
 }
@@ -79,6 +83,7 @@ RecordRun record_spec(const sim::SceneSpec& spec, const slam::RecorderOptions& o
     }
     rec->finish();
     RecordRun r = summarize(*rec, gt);
+    r.settings = settings_for(simulation);
     r.length_m = simulation.recorded_path().length();
     if (keep != nullptr)
         *keep = std::move(rec);
@@ -89,11 +94,7 @@ RecordRun record_spec(const sim::SceneSpec& spec, const slam::RecorderOptions& o
 
 RecordRun record_route(const std::string& route, bool sequential,
                        std::unique_ptr<slam::Recorder>* keep = nullptr) {
-    sim::SceneSpec spec;
-    spec.name = route;
-    spec.route = sim::named_route(route);
-    spec.seed = 3;
-    return record_spec(spec, slam::RecorderOptions{.sequential = sequential}, keep);
+    return record_spec(test::route_scene(route), slam::RecorderOptions{.sequential = sequential}, keep);
 }
 
 struct RouteBar {
@@ -116,7 +117,10 @@ INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
                                            RouteBar{"square", 0.006}),
                          [](const auto& info) { return std::string(info.param.route); });
 
+// Under ctest this test also stores each map for the programs that walk the routes' navigate passes
+// (tests/support/recorded_route.hpp).
 TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
+    test::forget_recorded_route(GetParam().route);
     std::unique_ptr<slam::Recorder> rec;
     const RecordRun r = record_route(GetParam().route, true, &rec);
     std::cerr << GetParam().route << ": " << r.tracked << "/" << r.frames << " tracked, first ok at frame "
@@ -140,6 +144,9 @@ TEST_P(SyntheticRoute, RecordsAnAccurateMap) {
     EXPECT_EQ(loaded.map->keyframes_in_order(), rec->map().keyframes_in_order());
     // Map size bar: 20 MB for an 800-frame route, scaled to this one's frames.
     EXPECT_LT(static_cast<double>(bytes.size()), 20e6 * static_cast<double>(r.frames) / 800.0);
+
+    test::store_recorded_route(GetParam().route,
+                               test::encode_recorded_route(r.settings, rec->map(), r.map_to_world));
 }
 
 // How far apart the estimate puts two frames, against the truth: after Sim(3) alignment, in metres.
