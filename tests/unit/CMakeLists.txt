@@ -29,3 +29,5 @@ blindnav_test(test_pose_graph unit SOURCES test_pose_graph.cpp LIBS blindnav_opt
 blindnav_test(test_floor_fit unit SOURCES test_floor_fit.cpp LIBS blindnav_guidance blindnav_session)
 blindnav_test(test_frame_slack unit SOURCES test_frame_slack.cpp LIBS blindnav_slam)
 blindnav_test(test_epipolar_candidates unit SOURCES test_epipolar_candidates.cpp LIBS blindnav_match)
+blindnav_test(test_recorded_route unit SOURCES test_recorded_route.cpp ../support/map_fixture.cpp
+              LIBS blindnav_test_routes)
