@@ -16,7 +16,6 @@
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
-#include "core/slam/recorder.hpp"
 #include "tests/support/recorded_route.hpp"
 #include "tests/support/test_support.hpp"
 

@@ -40,13 +40,6 @@ struct RecordRun {
     Sim3 map_to_world;  // the ATE's alignment
 };
 
-camera::CameraSettings settings_for(const sim::Simulation& s) {
-    camera::CameraSettings cs;
-    cs.camera = s.camera().pinhole();
-    cs.fps = s.camera().fps;
-    return cs;
-}
-
 RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     RecordRun r;
     r.frames = rec.frames().size();
@@ -72,18 +65,10 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
 RecordRun record_spec(const sim::SceneSpec& spec, const slam::RecorderOptions& options,
                       std::unique_ptr<slam::Recorder>* keep = nullptr, io::Trajectory* truth = nullptr) {
     sim::Simulation simulation(spec, {}, sim::load_photos(test::shared_path("photos").string()));
-    auto rec = std::make_unique<slam::Recorder>(settings_for(simulation), options);
     io::Trajectory gt;
-    cv::Mat grey;
-    for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i) {
-        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
-        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
-        rec->process(grey, Timestamp::from_seconds(f.t));
-        gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
-    }
-    rec->finish();
+    auto rec = test::record_pass(simulation, options, &gt);
     RecordRun r = summarize(*rec, gt);
-    r.settings = settings_for(simulation);
+    r.settings = test::camera_settings(simulation);
     r.length_m = simulation.recorded_path().length();
     if (keep != nullptr)
         *keep = std::move(rec);

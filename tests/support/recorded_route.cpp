@@ -15,7 +15,6 @@
 #include "core/mapfile/map_file.hpp"
 #include "core/place/map_places.hpp"
 #include "core/sim/route.hpp"
-#include "core/slam/recorder.hpp"
 
 namespace blindnav::test {
 namespace {
@@ -62,26 +61,37 @@ std::optional<RecordedRoute> load_stored(const std::filesystem::path& path) {
 }
 
 RecordedRoute record_now(sim::Simulation& simulation) {
+    io::Trajectory truth, estimate;
+    const auto rec = record_pass(simulation, {.sequential = true}, &truth);
+    for (const auto& [stamp, pose] : rec->trajectory())
+        estimate.push_back({stamp.seconds(), pose});
+    const Sim3 map_to_world = eval::absolute_trajectory_error(truth, estimate, {}).alignment;
+    return encode_recorded_route(camera_settings(simulation), rec->map(), map_to_world);
+}
+
+}  // namespace
+
+camera::CameraSettings camera_settings(const sim::Simulation& simulation) {
     camera::CameraSettings settings;
     settings.camera = simulation.camera().pinhole();
     settings.fps = simulation.camera().fps;
-    slam::Recorder rec(settings, {.sequential = true});
-    io::Trajectory truth, estimate;
+    return settings;
+}
+
+std::unique_ptr<slam::Recorder> record_pass(sim::Simulation& simulation, const slam::RecorderOptions& options,
+                                            io::Trajectory* truth) {
+    auto rec = std::make_unique<slam::Recorder>(camera_settings(simulation), options);
     cv::Mat grey;
     for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i) {
         const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
         cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
-        rec.process(grey, Timestamp::from_seconds(f.t));
-        truth.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+        rec->process(grey, Timestamp::from_seconds(f.t));
+        if (truth != nullptr)
+            truth->push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
     }
-    rec.finish();
-    for (const auto& [stamp, pose] : rec.trajectory())
-        estimate.push_back({stamp.seconds(), pose});
-    const Sim3 map_to_world = eval::absolute_trajectory_error(truth, estimate, {}).alignment;
-    return encode_recorded_route(settings, rec.map(), map_to_world);
+    rec->finish();
+    return rec;
 }
-
-}  // namespace
 
 sim::SceneSpec route_scene(const std::string& route) {
     sim::SceneSpec spec;

@@ -8,19 +8,30 @@
 // every ctest run, so a map from older code is never used.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/camera/camera_settings.hpp"
 #include "core/common/sim3.hpp"
 #include "core/data/map.hpp"
+#include "core/io/trajectory_io.hpp"
 #include "core/sim/scene_spec.hpp"
 #include "core/sim/simulation.hpp"
+#include "core/slam/recorder.hpp"
 
 namespace blindnav::test {
 
 // The scene every shared map is recorded in: the named route, seed 3, indoor, photo textures.
 sim::SceneSpec route_scene(const std::string& route);
+
+// The simulated camera as a camera file would give it: its pinhole and frame rate.
+camera::CameraSettings camera_settings(const sim::Simulation& simulation);
+
+// Records `simulation`'s record pass as `blindnav record` would (grey frames, finished); `truth`, if
+// given, receives each frame's true pose.
+std::unique_ptr<slam::Recorder> record_pass(sim::Simulation& simulation, const slam::RecorderOptions& options,
+                                            io::Trajectory* truth = nullptr);
 
 // What a test needs of a recorded route: the map file as `blindnav record` writes it (with its
 // place-recognition vocabulary, features without a map point dropped) and the record pass's own
