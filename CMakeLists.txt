@@ -37,6 +37,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Abseil (libabsl-dev) for its flat hash containers: the map's point and keyframe tables are
+# looked up tens of thousands of times per tracked frame (data/map.hpp).
+find_package(absl REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of map files (zlib1g-dev, already under OpenCV)
 
 include_directories(${CMAKE_SOURCE_DIR})

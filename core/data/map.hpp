@@ -9,6 +9,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <absl/container/flat_hash_map.h>
+
 #include "core/data/keyframe.hpp"
 #include "core/data/map_point.hpp"
 
@@ -73,8 +75,13 @@ class Map {
 
   private:
     mutable std::mutex mutex_;
-    std::unordered_map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
-    std::unordered_map<PointId, std::unique_ptr<MapPoint>> points_;
+    // Abseil's open-addressing tables rather than std::unordered_map: tracking the local map looks
+    // up tens of thousands of points per frame, and a lookup here is one probe of a flat array.
+    // Measured (BM_LocalizeFrame, 3 alternating runs): 17.7 / 20.3 / 22.0 -> 14.4 / 15.3 / 17.8 ms,
+    // with the same results (KITTI 07's trajectory identical byte for byte). Nothing iterates
+    // these tables in an order that matters: point_ids() sorts.
+    absl::flat_hash_map<KeyframeId, std::unique_ptr<Keyframe>> keyframes_;
+    absl::flat_hash_map<PointId, std::unique_ptr<MapPoint>> points_;
     std::vector<KeyframeId> order_;
     struct Retired {
         KeyframeId anchor;

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <map>
 #include <set>
-#include <unordered_set>
+
+#include <absl/container/flat_hash_set.h>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -185,7 +186,8 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
         }
     }
 
-    // The hot loop of tracking (tens of thousands of point references per frame): flat containers.
+    // The hot loop of tracking (tens of thousands of point references per frame, each point seen
+    // from several local keyframes): flat containers.
     std::vector<data::PointId> already(frame.points.begin(), frame.points.end());
     std::sort(already.begin(), already.end());
     auto is_already = [&already](data::PointId id) {
@@ -193,7 +195,7 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
     };
     std::vector<match::ProjectedPoint> pts;
     const Eigen::Vector3d centre = frame.world_to_camera.inverse().translation();
-    std::unordered_set<data::PointId> seen;
+    absl::flat_hash_set<data::PointId> seen;
     seen.reserve(local.size() * 1024);
     for (data::KeyframeId kf_id : local) {
         const data::Keyframe* kf = map.keyframe(kf_id);

@@ -16,7 +16,7 @@ sources="core/mapfile/map_file.cpp core/mapfile/byte_stream.cpp core/data/map.cp
   core/data/map_point.cpp core/feature/feature_grid.cpp core/feature/brief_pattern.cpp
   core/camera/pinhole_camera.cpp core/camera/camera_settings.cpp tests/support/map_fixture.cpp
   tests/fuzz/make_seed.cpp tests/fuzz/fuzz_map_file.cpp"
-libs="-lopencv_core -lz"
+libs="-lopencv_core -lz $(pkg-config --libs absl_flat_hash_map)"
 echo "fuzz: building with $cxx"
 # Probe the libFuzzer runtime first: without it there is nothing to run.
 echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long) { return 0; }' \
