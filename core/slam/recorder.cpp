@@ -120,7 +120,8 @@ void Recorder::finish() {
         auto lock = map_.lock();
         mapper_.release_views();
         if (options_.final_global_bundle_adjustment)
-            global_bundle_adjustment(ctx_, map_, 20);
+            final_adjustment_ =
+                final_bundle_adjustment(ctx_, map_, 20, options_.final_candidate_aligned_sigma);
     }
 }
 

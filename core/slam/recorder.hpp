@@ -19,6 +19,7 @@
 #include "core/camera/camera_settings.hpp"
 #include "core/data/map.hpp"
 #include "core/feature/orb_extractor.hpp"
+#include "core/slam/final_adjustment.hpp"
 #include "core/slam/frame_slack.hpp"
 #include "core/slam/local_mapper.hpp"
 #include "core/slam/loop_closer.hpp"
@@ -56,6 +57,12 @@ struct RecorderOptions {
     // 0.207 %: U better, L worse), but the square walked past its start closes worse (0.09 -> 0.15 %,
     // start/revisit gap 25 mm against the 20), with or without a time limit on sharing.
     double shared_view_deg = 0.0;
+    // The final adjustment is also solved with aligned observations at this sigma, and the map
+    // keeps whichever solution leaves the floor more level (final_adjustment.hpp; 0 = off). Over
+    // U, square and L seeds 1-3 with grey jitters 0-2 (27 runs, 2026-12-21) the floor chose it 25
+    // times; route medians U .231 -> .144 %, square .207 -> .105 %, L .111 -> .083 %. On KITTI 07
+    // it keeps 1 (0.283 m, unchanged): forced, the tight solution gives 0.348 m.
+    double final_candidate_aligned_sigma = 0.2;
 };
 
 struct FrameRecord {
@@ -88,6 +95,8 @@ class Recorder {
     const std::vector<FrameRecord>& frames() const { return frames_; }
     const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
     int loops() const { return loops_.load(); }
+    // What the final adjustment chose (valid after finish()).
+    const FinalAdjustment& final_adjustment() const { return final_adjustment_; }
     const SlamContext& context() const { return ctx_; }
     // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory() const;
@@ -117,6 +126,7 @@ class Recorder {
     std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;
     FrameSlack slack_;  // whether the caller leaves tracking time between frames
+    FinalAdjustment final_adjustment_;
 
     // Keyframe ids waiting for mapping (a few at most: see accepts_keyframe; only the timeout in
     // Tracker::need_keyframe makes one while another waits). A mutex-guarded queue rather than a

@@ -232,6 +232,35 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
     EXPECT_LE(r.ate_rmse / r.length_m, 0.005);
 }
 
+// The final adjustment solves the map with aligned observations at their default weight and tight
+// (slam/final_adjustment.hpp), and keeps the solution under which the camera's height over the floor
+// drifts less. On L seed 3 (measured 2026-12-21) the floor chooses the tight weights (spread 1.17 ->
+// 0.62 %) and the error against the truth falls with it (0.164 -> 0.072 %). The choice is judged
+// here on the truth, which the recorder never sees: it must keep the solution that is also nearer
+// the truth, and leave the map as an adjustment at that weight alone would.
+TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
+    const sim::SceneSpec spec = test::route_scene("L");
+    std::unique_ptr<slam::Recorder> chosen, plain;
+    const RecordRun with = record_spec(spec, {.sequential = true}, &chosen);
+    const RecordRun without =
+        record_spec(spec, {.sequential = true, .final_candidate_aligned_sigma = 0}, &plain);
+    const slam::FinalAdjustment& fa = chosen->final_adjustment();
+    std::cerr << "L final adjustment: sigma " << fa.aligned_sigma << ", floor spread "
+              << 100 * fa.spread_default.value_or(-1) << " % at 1, " << 100 * fa.spread_candidate.value_or(-1)
+              << " % at 0.2; ATE " << 100 * with.ate_rmse / with.length_m << " % against "
+              << 100 * without.ate_rmse / without.length_m << " % with the default weight only\n";
+    ASSERT_TRUE(fa.spread_default && fa.spread_candidate) << "the floor was not measured";
+    EXPECT_EQ(fa.aligned_sigma, 0.2);
+    EXPECT_LT(*fa.spread_candidate, *fa.spread_default);
+    EXPECT_LT(with.ate_rmse, 0.8 * without.ate_rmse);
+    // Without a candidate nothing is compared, and the map keeps the default weight.
+    EXPECT_EQ(plain->final_adjustment().aligned_sigma, 1.0);
+    EXPECT_FALSE(plain->final_adjustment().spread_candidate.has_value());
+    // Everything before the final adjustment is the same recording: the same keyframes and frames.
+    EXPECT_EQ(chosen->map().keyframes_in_order(), plain->map().keyframes_in_order());
+    EXPECT_EQ(with.tracked, without.tracked);
+}
+
 TEST(SlamRecord, Kitti07First160) {
     const auto dir = test::shared_path("data/kitti07_first160");
     if (dir.empty())
@@ -249,6 +278,9 @@ TEST(SlamRecord, Kitti07First160) {
     // apart (0.3 s at 10 Hz, 50 keyframes); 0.283 m since the spacing is counted in time (0.1 s,
     // 125 keyframes). Held at 0.30 m.
     EXPECT_LE(r.ate_rmse, 0.30);
+    // The floor keeps KITTI's default weight for aligned observations (the road's height drifts
+    // 0.76 % under it, 1.65 % under the tight one, which gave 0.348 m when forced).
+    EXPECT_EQ(rec.final_adjustment().aligned_sigma, 1.0);
 }
 
 // The same sequence with mapping in its thread and the frames given at their own 10 Hz, as the

@@ -138,6 +138,15 @@ void run(const RecordArgs& a) {
     std::cerr << "record: aligned observations against the map: RMS " << aligned.rms
               << " level sigmas, lag-1 correlation along tracks " << aligned.lag1_correlation << " ("
               << aligned.observations << " observations)\n";
+    // Which weight of aligned observations the final adjustment kept, and why (final_adjustment.hpp).
+    const slam::FinalAdjustment& fa = recorder.final_adjustment();
+    std::cerr << "record: final adjustment with aligned observations at sigma " << fa.aligned_sigma;
+    if (fa.spread_default && fa.spread_candidate)
+        std::cerr << " (the floor's height drifts " << 100 * *fa.spread_default << " % at sigma "
+                  << recorder.context().aligned_sigma << ", " << 100 * *fa.spread_candidate
+                  << " % at the other)\n";
+    else
+        std::cerr << " (the default: the floor could not tell)\n";
     std::cout << j.dump() << std::endl;
 }
 

@@ -12,12 +12,14 @@ struct RecorderResearchArgs {
     bool no_align = false;
     double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
     double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
+    double final_candidate_sigma = slam::RecorderOptions{}.final_candidate_aligned_sigma;
 
     // `options` with the knobs set.
     slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
         options.align_observations = !no_align;
         options.aligned_observation_sigma = aligned_sigma;
         options.shared_view_deg = shared_view_deg;
+        options.final_candidate_aligned_sigma = final_candidate_sigma;
         return options;
     }
 };
@@ -35,6 +37,11 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
                     "observation's weight in adjustments (default 0 = off; see "
                     "slam::RecorderOptions::shared_view_deg)")
         ->check(CLI::Range(0.0, 30.0));
+    cmd->add_option("--final-candidate-sigma", a.final_candidate_sigma,
+                    "research: the final adjustment also tries aligned observations at this sigma and keeps "
+                    "the solution whose floor stays more level (default 0.2; 0 = off; see "
+                    "slam/final_adjustment.hpp)")
+        ->check(CLI::Range(0.0, 10.0));
 }
 
 }  // namespace blindnav::cli

@@ -1,0 +1,77 @@
+#include "core/slam/final_adjustment.hpp"
+
+#include <set>
+#include <vector>
+
+#include "core/guidance/floor_fit.hpp"
+#include "core/slam/map_maintenance.hpp"
+
+namespace blindnav::slam {
+namespace {
+
+std::optional<double> floor_spread(const data::Map& map) {
+    const auto fit = guidance::fit_floor(map);
+    // A spread of 0 means too few keyframes had a floor under them to measure one.
+    if (!fit || !(fit->height_spread > 0))
+        return std::nullopt;
+    return fit->height_spread;
+}
+
+// The floor's spread as if `bundle`'s solution were applied; the map is left as it was.
+std::optional<double> spread_of_solution(data::Map& map, const PreparedBundle& bundle) {
+    const optimize::BaProblem& ba = bundle.problem;
+    std::vector<Eigen::Isometry3d> poses(bundle.cameras.size());
+    std::vector<Eigen::Vector3d> points(bundle.points.size());
+    for (std::size_t i = 0; i < bundle.cameras.size(); ++i) {
+        data::Keyframe* kf = map.keyframe(bundle.cameras[i]);
+        poses[i] = kf->world_to_camera();
+        kf->set_world_to_camera(ba.cameras[i].world_to_camera);
+    }
+    for (std::size_t i = 0; i < bundle.points.size(); ++i) {
+        data::MapPoint* p = map.point(bundle.points[i]);
+        points[i] = p->position();
+        p->set_position(ba.points[i]);
+    }
+    const auto spread = floor_spread(map);
+    for (std::size_t i = 0; i < bundle.cameras.size(); ++i)
+        map.keyframe(bundle.cameras[i])->set_world_to_camera(poses[i]);
+    for (std::size_t i = 0; i < bundle.points.size(); ++i)
+        map.point(bundle.points[i])->set_position(points[i]);
+    return spread;
+}
+
+}  // namespace
+
+FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations,
+                                        double candidate_sigma) {
+    FinalAdjustment result;
+    result.aligned_sigma = context.aligned_sigma;
+    const auto order = map.keyframes_in_order();
+    if (order.empty())
+        return result;
+    const std::set<data::KeyframeId> all(order.begin(), order.end());
+    PreparedBundle chosen = prepare_bundle(context, map, all, order.front());
+    if (!solve_bundle(context, chosen, iterations))
+        return result;
+    if (candidate_sigma > 0 && candidate_sigma != context.aligned_sigma) {
+        SlamContext other_context = context;
+        other_context.aligned_sigma = candidate_sigma;
+        PreparedBundle other = prepare_bundle(other_context, map, all, order.front());
+        if (solve_bundle(other_context, other, iterations)) {
+            result.spread_default = spread_of_solution(map, chosen);
+            result.spread_candidate = spread_of_solution(map, other);
+            if (result.spread_default && result.spread_candidate &&
+                *result.spread_candidate < *result.spread_default) {
+                chosen = std::move(other);
+                result.aligned_sigma = candidate_sigma;
+            }
+        }
+    }
+    // The outlier test that apply_bundle uses was made in the solve, under the chosen weights.
+    apply_bundle(context, map, chosen);
+    for (data::KeyframeId id : order)
+        map.update_covisibility(id);
+    return result;
+}
+
+}  // namespace blindnav::slam

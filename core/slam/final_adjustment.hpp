@@ -1,0 +1,36 @@
+#pragma once
+// The global bundle adjustment that ends a recording, with the weight of aligned observations
+// chosen per map by the floor.
+//
+// Why: the weight of aligned observations (SlamContext::aligned_sigma) pulls the two data sets
+// with exact or surveyed truth opposite ways (issue 4's notes since 2026-12-18). On the synthetic
+// walks, tight weights (0.2) take most drift out of the turns; on KITTI 07 they cost 0.28 -> 0.35 m.
+// No statistic of the map's own residuals told the two apart, because the map bends to fit its
+// observations. The floor is outside that loop: a walker's eye (or a car's camera) stays at one
+// height above it, so a map whose scale drifts shows the camera's height over the floor changing
+// along the route (guidance::FloorFit::height_spread). Measured on the final adjustment alone
+// (2026-12-21): tight weights lower that spread on 9 of 9 synthetic runs (U, square, L seeds 1-3)
+// and raise it on KITTI 07 (0.76 -> 1.65 %), the same way they move each one's error against the
+// truth. So both weights are solved and the map keeps the one under which the floor stays level.
+
+#include <optional>
+
+#include "core/data/map.hpp"
+#include "core/slam/slam_context.hpp"
+
+namespace blindnav::slam {
+
+struct FinalAdjustment {
+    double aligned_sigma = 1.0;  // the weight the map was adjusted with
+    // Floor height spread (share of the height) under each solution; nullopt where the floor could
+    // not be measured, or where no choice was made. Then the map keeps context.aligned_sigma.
+    std::optional<double> spread_default, spread_candidate;
+};
+
+// Adjusts every keyframe and point (the first keyframe fixed), once with context.aligned_sigma and,
+// when `candidate_sigma` > 0 and differs, once with it; applies the solution whose floor stays
+// more level, or the default one when the floor cannot judge both. Returns what was chosen.
+FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations,
+                                        double candidate_sigma);
+
+}  // namespace blindnav::slam
