@@ -145,8 +145,10 @@ void run(const RecordArgs& a) {
         std::cerr << " (the floor's height drifts " << 100 * *fa.spread_default << " % at sigma "
                   << recorder.context().aligned_sigma << ", " << 100 * *fa.spread_candidate
                   << " % at the other)\n";
+    else if (fa.spread_default || fa.spread_candidate)
+        std::cerr << " (the default: the floor could be measured under only one of the two)\n";
     else
-        std::cerr << " (the default: the floor could not tell)\n";
+        std::cerr << " (the default: the floor could not be measured, or no other weight was tried)\n";
     std::cout << j.dump() << std::endl;
 }
 
