@@ -30,10 +30,11 @@ INSTANTIATE_TEST_SUITE_P(Routes, LocalizeRoute,
                          // The bars are 3 cm median and 10 cm p95. The positions are compared in the
                          // ground-truth frame, so the map's own distortion counts. U meets them since
                          // observations are aligned (measured 1.4/2.9 cm, 4.7/9.0 before); the square
-                         // loop (not closed, map ATE 4.5 cm) misses the median (3.1/8.9 cm) and is held
-                         // at 5/12 cm until the record-mode map improves.
+                         // loop (not closed) since the final adjustment lets the floor choose the weight
+                         // of aligned observations (slam/final_adjustment.hpp): 2.2/6.0 cm, against
+                         // 3.1/8.9 cm with the default weight alone (map ATE 3.0 against 4.5 cm).
                          ::testing::Values(RouteCase{"straight", 0.03, 0.10}, RouteCase{"L", 0.03, 0.10},
-                                           RouteCase{"U", 0.03, 0.10}, RouteCase{"square", 0.05, 0.12},
+                                           RouteCase{"U", 0.03, 0.10}, RouteCase{"square", 0.03, 0.10},
                                            RouteCase{"zigzag", 0.03, 0.10}),
                          [](const auto& info) { return std::string(info.param.route); });
 

@@ -91,15 +91,18 @@ class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 // The bar is 0.15 % of the route length. Over seeds 1-6 (`blindnav eval routes`, supersampled
 // scenes, observations aligned to earlier views, 2026-12-17) straight (median 0.039 %, worst 0.050 %)
 // and zigzag (0.056 %, 0.094 %) meet it; L (0.156 %, 0.250 %), U (0.29 %, 0.50 %) and the square
-// loop (0.147 %, 0.296 %) do not on every seed. Seed 3, here, measures L 0.162 %, U 0.144 %, square
-// 0.296 %: they are held at 0.25 %, 0.75 % and 0.6 % so that they
-// cannot get worse unnoticed. The square cannot be closed as rendered: its walk ends where it began
+// loop (0.147 %, 0.296 %) do not on every seed. Since the final adjustment lets the floor choose the
+// weight of aligned observations (slam/final_adjustment.hpp, 2026-12-21; seeds 1-3 x grey jitters
+// 0-2), the medians are U 0.144 %, square 0.105 %, L 0.083 %, with 5 of 27 runs still over the bar
+// (U up to 0.235 %, square up to 0.273 %). Seed 3, here, measures L 0.072 %, U 0.144 %, square
+// 0.197 % (0.162, 0.144 and 0.296 % before): held at 0.15 %, 0.25 % and 0.3 % so that they cannot
+// get worse unnoticed. The square cannot be closed as rendered: its walk ends where it began
 // but facing 90 degrees away, so no view of the end shares anything with the start (measured: 60-70
 // descriptor pairs, none geometrically consistent).
 INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
-                         ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0025},
-                                           RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.0075},
-                                           RouteBar{"square", 0.006}),
+                         ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015},
+                                           RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.0025},
+                                           RouteBar{"square", 0.003}),
                          [](const auto& info) { return std::string(info.param.route); });
 
 // Under ctest this test also stores each map for the programs that walk the routes' navigate passes
