@@ -1,6 +1,5 @@
 #include "core/slam/final_adjustment.hpp"
 
-#include <set>
 #include <vector>
 
 #include "core/guidance/floor_fit.hpp"
@@ -46,17 +45,14 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
                                         double candidate_sigma) {
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
-    const auto order = map.keyframes_in_order();
-    if (order.empty())
+    std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map);
+    if (!prepared || !solve_bundle(context, *prepared, iterations))
         return result;
-    const std::set<data::KeyframeId> all(order.begin(), order.end());
-    PreparedBundle chosen = prepare_bundle(context, map, all, order.front());
-    if (!solve_bundle(context, chosen, iterations))
-        return result;
+    PreparedBundle chosen = std::move(*prepared);
     if (candidate_sigma > 0 && candidate_sigma != context.aligned_sigma) {
         SlamContext other_context = context;
         other_context.aligned_sigma = candidate_sigma;
-        PreparedBundle other = prepare_bundle(other_context, map, all, order.front());
+        PreparedBundle other = std::move(*prepare_global_bundle(other_context, map));
         if (solve_bundle(other_context, other, iterations)) {
             result.spread_default = spread_of_solution(map, chosen);
             result.spread_candidate = spread_of_solution(map, other);
@@ -68,9 +64,7 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
         }
     }
     // The outlier test that apply_bundle uses was made in the solve, under the chosen weights.
-    apply_bundle(context, map, chosen);
-    for (data::KeyframeId id : order)
-        map.update_covisibility(id);
+    apply_global_bundle(context, map, chosen);
     return result;
 }
 

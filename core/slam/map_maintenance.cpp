@@ -116,22 +116,24 @@ int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& b
     return removed;
 }
 
-int bundle_adjust_keyframes(const SlamContext& ctx, data::Map& map, const std::set<data::KeyframeId>& active,
-                            data::KeyframeId gauge, int iterations) {
-    PreparedBundle bundle = prepare_bundle(ctx, map, active, gauge);
-    if (!solve_bundle(ctx, bundle, iterations))
-        return 0;
-    return apply_bundle(ctx, map, bundle);
+std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& ctx, const data::Map& map) {
+    const auto order = map.keyframes_in_order();
+    if (order.empty())
+        return std::nullopt;
+    const std::set<data::KeyframeId> all(order.begin(), order.end());
+    return prepare_bundle(ctx, map, all, order.front());
+}
+
+void apply_global_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& bundle) {
+    apply_bundle(ctx, map, bundle);
+    for (data::KeyframeId id : map.keyframes_in_order())
+        map.update_covisibility(id);
 }
 
 void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations) {
-    const auto order = map.keyframes_in_order();
-    if (order.empty())
-        return;
-    const std::set<data::KeyframeId> all(order.begin(), order.end());
-    bundle_adjust_keyframes(ctx, map, all, order.front(), iterations);
-    for (data::KeyframeId id : order)
-        map.update_covisibility(id);
+    std::optional<PreparedBundle> bundle = prepare_global_bundle(ctx, map);
+    if (bundle && solve_bundle(ctx, *bundle, iterations))
+        apply_global_bundle(ctx, map, *bundle);
 }
 
 }  // namespace blindnav::slam

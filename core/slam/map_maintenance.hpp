@@ -3,6 +3,7 @@
 // removed. Used at initialization (global) and by local mapping (local).
 
 #include <atomic>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -13,12 +14,8 @@
 namespace blindnav::slam {
 
 // Optimizes keyframes `active` and every point they observe; other keyframes observing those points
-// are held fixed, and so is `gauge` (the first keyframe fixes the map's frame). Returns the number
-// of outlier observations removed.
-int bundle_adjust_keyframes(const SlamContext& context, data::Map& map,
-                            const std::set<data::KeyframeId>& active, data::KeyframeId gauge, int iterations);
-
-// The same in three steps, so that the solve (the slow part) runs without the map's lock while
+// are held fixed, and so is `gauge` (the first keyframe fixes the map's frame). In three steps, so
+// that the solve (the slow part) runs without the map's lock while
 // tracking goes on: prepare and apply under the lock, solve outside it. apply skips keyframes and
 // points culled in between.
 struct PreparedBundle {
@@ -31,8 +28,13 @@ PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
 // `stop`, when given, cuts the solve short (see optimize::BaOptions::stop).
 bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations,
                   const std::atomic<bool>* stop = nullptr);
+// Writes the solution back and removes the outlier observations; returns how many it removed.
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 
+// Every keyframe of the route and every point, the first keyframe fixed; nothing when the map has
+// no keyframe. Applying also refreshes every keyframe's covisibility.
+std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& context, const data::Map& map);
+void apply_global_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 void global_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations);
 
 }  // namespace blindnav::slam

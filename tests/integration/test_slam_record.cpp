@@ -93,7 +93,7 @@ class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 // and zigzag (0.056 %, 0.094 %) meet it; L (0.156 %, 0.250 %), U (0.29 %, 0.50 %) and the square
 // loop (0.147 %, 0.296 %) do not on every seed. Since the final adjustment lets the floor choose the
 // weight of aligned observations (slam/final_adjustment.hpp, 2026-12-21; seeds 1-3 x grey jitters
-// 0-2), the medians are U 0.144 %, square 0.105 %, L 0.083 %, with 5 of 27 runs still over the bar
+// 0-2), the medians are U 0.144 %, square 0.105 %, L 0.083 %, with 6 of 27 runs still over the bar
 // (U up to 0.235 %, square up to 0.273 %). Seed 3, here, measures L 0.072 %, U 0.144 %, square
 // 0.197 % (0.162, 0.144 and 0.296 % before): held at 0.15 %, 0.25 % and 0.3 % so that they cannot
 // get worse unnoticed. The square cannot be closed as rendered: its walk ends where it began
