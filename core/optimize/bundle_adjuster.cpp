@@ -13,14 +13,18 @@ namespace {
 
 class StopWhenAsked : public ceres::IterationCallback {
   public:
-    explicit StopWhenAsked(const std::atomic<bool>& stop) : stop_(stop) {}
-    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-        return stop_.load(std::memory_order_relaxed) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                                     : ceres::SOLVER_CONTINUE;
+    StopWhenAsked(const std::atomic<bool>& stop, int min_iterations)
+        : stop_(stop), min_iterations_(min_iterations) {}
+    // Ceres calls this after each iteration, and first after evaluating the start (iteration 0).
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+        return summary.iteration >= min_iterations_ && stop_.load(std::memory_order_relaxed)
+                   ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                   : ceres::SOLVER_CONTINUE;
     }
 
   private:
     const std::atomic<bool>& stop_;
+    int min_iterations_;
 };
 
 }  // namespace
@@ -68,7 +72,7 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     options.num_threads = 1;
     std::optional<StopWhenAsked> stop;
     if (opts.stop != nullptr) {
-        stop.emplace(*opts.stop);
+        stop.emplace(*opts.stop, opts.min_iterations);
         options.callbacks.push_back(&*stop);
     }
     ceres::Solver::Summary summary;

@@ -39,6 +39,10 @@ struct BaOptions {
     // When set (by another thread), the solve stops after its current iteration and keeps what it
     // reached: a new keyframe is waiting, and a late adjustment is worth less than a timely keyframe.
     const std::atomic<bool>* stop = nullptr;
+    // A stop asked is honoured only after this many iterations. Without it a stop asked before the
+    // solve (or during its first evaluation) leaves the start untouched, yet the outlier test still
+    // runs on that unadjusted start and removes observations.
+    int min_iterations = 0;
 };
 
 // `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the

@@ -46,14 +46,14 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
     std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map);
-    if (!prepared || !solve_bundle(context, *prepared, iterations))
+    if (!prepared || !solve_bundle(context, *prepared, {.iterations = iterations}))
         return result;
     PreparedBundle chosen = std::move(*prepared);
     if (candidate_sigma > 0 && candidate_sigma != context.aligned_sigma) {
         SlamContext other_context = context;
         other_context.aligned_sigma = candidate_sigma;
         PreparedBundle other = std::move(*prepare_global_bundle(other_context, map));
-        if (solve_bundle(other_context, other, iterations)) {
+        if (solve_bundle(other_context, other, {.iterations = iterations})) {
             result.spread_default = spread_of_solution(map, chosen);
             result.spread_candidate = spread_of_solution(map, other);
             if (result.spread_default && result.spread_candidate &&

@@ -27,6 +27,16 @@ double median_depth(const data::Map& map, const data::Keyframe& kf) {
 
 constexpr std::size_t kLocalWindow = 12;
 
+// A new keyframe cuts the local adjustment short (Recorder::accepts_keyframe), but only after
+// this many iterations. Threaded on KITTI 07, the tracker waits for the map lock while a keyframe
+// is triangulated and asks for the next keyframe as soon as the adjustment lets go of it: without
+// a minimum, 27-70 % of the local adjustments stopped at their start, and the outlier test then
+// culled observations on the unadjusted window. About one run in thirty, most of them under load,
+// had its scale jump in the second turn (ATE 0.7-3.2 m; 6 of 178 runs, 2026-12-21; 3.77 m in a CI
+// run). With two iterations: none in 62 runs under load; the cost is fewer keyframes (quiet
+// machine 135 -> 118, median of 8) and a median ATE of 0.280 m against 0.264 m.
+constexpr int kLocalMinIterations = 2;
+
 }  // namespace
 
 LocalMapper::LocalMapper(const SlamContext& context, data::Map& map, bool align_observations)
@@ -70,7 +80,8 @@ void LocalMapper::process(data::KeyframeId id) {
         lock.unlock();
         adjusting_.store(true);
         const auto solve_start = clock::now();
-        const bool solved = solve_bundle(ctx_, bundle, 5, &interrupt_);
+        const bool solved = solve_bundle(
+            ctx_, bundle, {.iterations = 5, .stop = &interrupt_, .min_iterations = kLocalMinIterations});
         adjusting_.store(false);
         lock.lock();
         unlocked_ms = ms(solve_start, clock::now());  // with the wait for tracking to let go

@@ -81,11 +81,12 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
     return out;
 }
 
-bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, int iterations,
-                  const std::atomic<bool>* stop) {
+bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, const optimize::BaOptions& options) {
     if (bundle.problem.observations.empty())
         return false;
-    return optimize::bundle_adjust(ctx.camera, bundle.problem, {iterations, true, stop});
+    optimize::BaOptions robust = options;
+    robust.robust = true;
+    return optimize::bundle_adjust(ctx.camera, bundle.problem, robust);
 }
 
 int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& bundle) {
@@ -132,7 +133,7 @@ void apply_global_bundle(const SlamContext& ctx, data::Map& map, const PreparedB
 
 void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations) {
     std::optional<PreparedBundle> bundle = prepare_global_bundle(ctx, map);
-    if (bundle && solve_bundle(ctx, *bundle, iterations))
+    if (bundle && solve_bundle(ctx, *bundle, {.iterations = iterations}))
         apply_global_bundle(ctx, map, *bundle);
 }
 

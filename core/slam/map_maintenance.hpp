@@ -25,9 +25,9 @@ struct PreparedBundle {
 };
 PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
                               const std::set<data::KeyframeId>& active, data::KeyframeId gauge);
-// `stop`, when given, cuts the solve short (see optimize::BaOptions::stop).
-bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, int iterations,
-                  const std::atomic<bool>* stop = nullptr);
+// Solves with the robust kernel; `options.stop`, when given, cuts the solve short (see
+// optimize::BaOptions).
+bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, const optimize::BaOptions& options);
 // Writes the solution back and removes the outlier observations; returns how many it removed.
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 

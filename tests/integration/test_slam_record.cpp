@@ -62,6 +62,36 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     return r;
 }
 
+// For a run whose error is far over its bar: what a rare failure in CI needs to be told apart
+// (a map broken as a whole, or frames placed wrongly on a good map; a loop closed or not).
+void describe_broken_run(const slam::Recorder& rec, const io::Trajectory& gt) {
+    const slam::FinalAdjustment& fa = rec.final_adjustment();
+    const auto frames = eval::absolute_trajectory_error(gt, to_trajectory(rec.trajectory()), {});
+    const auto keyframes = eval::absolute_trajectory_error(gt, to_trajectory(rec.keyframe_trajectory()), {});
+    std::cerr << "  loops " << rec.loops() << ", final adjustment at sigma " << fa.aligned_sigma
+              << ", keyframe ATE " << keyframes.stats.rmse << " m (frames " << frames.stats.rmse << " m)\n";
+    std::vector<std::size_t> order(frames.errors.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return frames.errors[a] > frames.errors[b]; });
+    std::vector<const slam::FrameRecord*> tracked;
+    for (const slam::FrameRecord& f : rec.frames())
+        if (f.state == slam::TrackingState::ok)
+            tracked.push_back(&f);
+    for (std::size_t k = 0; k < std::min<std::size_t>(8, order.size()); ++k) {
+        const std::size_t i = order[k];
+        const std::size_t est = frames.pairs[i].est;
+        const slam::FrameRecord* f = est < tracked.size() ? tracked[est] : nullptr;
+        std::cerr << "  error " << frames.errors[i] << " m at t " << gt[frames.pairs[i].gt].t;
+        if (f != nullptr)
+            std::cerr << ": frame " << f->index << ", reference keyframe " << f->reference
+                      << (rec.map().keyframe(f->reference) != nullptr ? "" : " (culled)") << ", "
+                      << f->inliers << " inliers";
+        std::cerr << "\n";
+    }
+}
+
 RecordRun record_spec(const sim::SceneSpec& spec, const slam::RecorderOptions& options,
                       std::unique_ptr<slam::Recorder>* keep = nullptr, io::Trajectory* truth = nullptr) {
     sim::Simulation simulation(spec, {}, sim::load_photos(test::shared_path("photos").string()));
@@ -310,6 +340,8 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
     const RecordRun r = summarize(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
     std::cerr << "KITTI 07 threaded at 10 Hz: " << r.tracked << "/" << r.frames << " tracked, " << r.keyframes
               << " keyframes, ATE " << r.ate_rmse << " m\n";
+    if (r.ate_rmse > 0.4)
+        describe_broken_run(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
     // Under a sanitizer tracking runs several times slower than the camera's 10 Hz (TSan: 54
     // keyframes, 0.395 m): the run is kept for the race and memory checks, the bars are for a
@@ -318,18 +350,19 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
 #endif
     EXPECT_GE(static_cast<double>(r.tracked), 0.98 * static_cast<double>(r.frames));
     // Mapping takes a keyframe during its local adjustment when tracking has time to spare
-    // (slam::Recorder::accepts_keyframe). Measured (issue 4's third note of 2026-12-20): 40 CLI runs
-    // 113-138 keyframes and 0.245-0.305 m (median 0.269); 25 more with another process keeping one
-    // core busy, 94-132 keyframes and 0.238-0.312 m; 25 runs of this test 124-138 keyframes and
-    // 0.255-0.302 m. Waiting for mapping to be idle instead gave a keyframe every other frame at
-    // most (69-73) and 0.34-0.36 m: the keyframe count tells the two apart, held at 88 so that a
-    // busy machine does not fail it. Before culled keyframes' frames were placed through their
-    // anchors (data::Map::retire_keyframe), 2 of 19 runs had such frames 1-1.5 m off the path (ATE
-    // 0.51 and 3.06 m). One run of this test gave 0.568 m (116 keyframes) soon after, and none of
-    // the 90 since went over 0.32 m; not diagnosed. The bar is 0.28 m, met by the median, not by
-    // every run; held at 0.75 m, which still fails a map broken as the 3.06 m one was.
-    EXPECT_GE(r.keyframes, 88u);
-    EXPECT_LE(r.ate_rmse, 0.75);
+    // (slam::Recorder::accepts_keyframe); the adjustment runs two iterations first
+    // (slam/local_mapper.cpp, kLocalMinIterations). Measured with the CLI (2026-12-21): on a quiet
+    // machine 115-126 keyframes and 0.267-0.310 m (median 0.280, 8 runs); with another such run at
+    // the same time 71-99 keyframes and 0.269-0.358 m (32 runs); with two others 50-67 keyframes
+    // and 0.380 m at most (30 runs). Before that minimum, 2-6 % of the loaded runs had the map's scale
+    // jump in the second turn, ATE 0.7-3.8 m (one of them a CI run of this test, 3.77 m with 121
+    // keyframes). Waiting for mapping to be idle instead gave a keyframe every other frame at most
+    // (69-73 quiet, 2026-12-20) and 0.34-0.36 m; the keyframe count no longer tells that apart from
+    // a loaded machine, so it is held at 60, which catches a mapping thread that stalls. The bar is
+    // 0.28 m, met by the median of quiet runs, not by every run; the ATE is held at 0.45 m, which
+    // fails a map broken as those were.
+    EXPECT_GE(r.keyframes, 60u);
+    EXPECT_LE(r.ate_rmse, 0.45);
 }
 
 // ---- hard inputs: no crash, and a state that says what is happening -----------------------------

@@ -1,6 +1,8 @@
 // Geometry solvers of the SLAM core against exact synthetic truth: triangulation, two-view
 // initialization (and its refusal of a pure rotation), pose-only optimization with outliers, and
 // bundle adjustment from perturbed starts.
+#include <algorithm>
+#include <atomic>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -207,12 +209,21 @@ TEST(PoseOptimizer, ConvergesFromAFarStartWithoutOutliers) {
     EXPECT_LT(rotation_error_deg(estimate.linear(), truth.linear()), 1e-5);
 }
 
-TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
-    const auto truth_points = cloud(300, 12);
+// Five cameras along a short walk over a cloud, the last three and every point perturbed from the
+// truth; the first two fixed (they hold the gauge and the scale). Observations with 0.3 px noise.
+struct PerturbedBundle {
+    std::vector<Eigen::Vector3d> truth_points;
     std::vector<Eigen::Isometry3d> truth_poses;
+    optimize::BaProblem problem;
+};
+PerturbedBundle perturbed_bundle() {
+    PerturbedBundle b;
+    b.truth_points = cloud(300, 12);
+    const auto& truth_points = b.truth_points;
+    auto& truth_poses = b.truth_poses;
     for (int k = 0; k < 5; ++k)
         truth_poses.push_back(pose(2.0 * k, {0.25 * k, 0.01 * k, 0.2 * k}));
-    optimize::BaProblem problem;
+    optimize::BaProblem& problem = b.problem;
     std::mt19937 rng(13);
     std::normal_distribution<double> n(0, 1);
     for (std::size_t k = 0; k < truth_poses.size(); ++k) {
@@ -234,6 +245,20 @@ TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
                 problem.observations.push_back({k, i, px, 1.0, false});
         }
     }
+    return b;
+}
+
+double camera_error(const PerturbedBundle& b, std::size_t k) {
+    return (b.problem.cameras[k].world_to_camera.inverse().translation() -
+            b.truth_poses[k].inverse().translation())
+        .norm();
+}
+
+TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
+    PerturbedBundle b = perturbed_bundle();
+    const auto& truth_points = b.truth_points;
+    const auto& truth_poses = b.truth_poses;
+    optimize::BaProblem& problem = b.problem;
     ASSERT_TRUE(optimize::bundle_adjust(kCamera, problem, {.iterations = 30, .robust = true}));
     for (std::size_t k = 2; k < truth_poses.size(); ++k) {
         EXPECT_LT((problem.cameras[k].world_to_camera.inverse().translation() -
@@ -255,6 +280,31 @@ TEST(BundleAdjuster, RecoversPosesAndPointsFromPerturbedStarts) {
     std::sort(err.begin(), err.end());
     EXPECT_LT(err[err.size() / 2], 0.03);
     EXPECT_LT(err[err.size() / 2], 0.4 * 0.05 * std::sqrt(3.0));
+}
+
+// A stop asked before the solve starts (a keyframe already waiting, as local mapping sees in a
+// threaded recording) is honoured only after `min_iterations`: with none the start comes back
+// untouched, yet the outlier test has run on it; with two the cameras are already near the truth.
+TEST(BundleAdjuster, AStopAskedAtTheStartWaitsForTheMinimumIterations) {
+    const std::atomic<bool> stop{true};
+    PerturbedBundle none = perturbed_bundle(), two = perturbed_bundle();
+    const PerturbedBundle start = perturbed_bundle();
+    ASSERT_TRUE(optimize::bundle_adjust(kCamera, none.problem, {.iterations = 30, .stop = &stop}));
+    ASSERT_TRUE(optimize::bundle_adjust(kCamera, two.problem,
+                                        {.iterations = 30, .stop = &stop, .min_iterations = 2}));
+    for (std::size_t k = 2; k < start.truth_poses.size(); ++k) {
+        EXPECT_TRUE(
+            none.problem.cameras[k].world_to_camera.isApprox(start.problem.cameras[k].world_to_camera))
+            << k;
+        EXPECT_GT(camera_error(start, k), 0.02) << k;
+        EXPECT_LT(camera_error(two, k), 0.25 * camera_error(start, k)) << k;
+    }
+    // The outliers flagged on the untouched start outnumber those flagged after two iterations.
+    auto outliers = [](const optimize::BaProblem& p) {
+        return std::count_if(p.observations.begin(), p.observations.end(),
+                             [](const optimize::BaObservation& o) { return o.outlier; });
+    };
+    EXPECT_GT(outliers(none.problem), 2 * outliers(two.problem));
 }
 
 }  // namespace
