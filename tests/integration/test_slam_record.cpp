@@ -358,10 +358,10 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
     // jump in the second turn, ATE 0.7-3.8 m (one of them a CI run of this test, 3.77 m with 121
     // keyframes). Waiting for mapping to be idle instead gave a keyframe every other frame at most
     // (69-73 quiet, 2026-12-20) and 0.34-0.36 m; the keyframe count no longer tells that apart from
-    // a loaded machine, so it is held at 60, which catches a mapping thread that stalls. The bar is
-    // 0.28 m, met by the median of quiet runs, not by every run; the ATE is held at 0.45 m, which
-    // fails a map broken as those were.
-    EXPECT_GE(r.keyframes, 60u);
+    // a loaded machine (two other runs at the same time: 50-67), so it is held at 40, which
+    // catches a mapping thread that stalls. The bar is 0.28 m, met by the median of quiet runs, not
+    // by every run; the ATE is held at 0.45 m, which fails a map broken as those were.
+    EXPECT_GE(r.keyframes, 40u);
     EXPECT_LE(r.ate_rmse, 0.45);
 }
 
