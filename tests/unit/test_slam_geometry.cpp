@@ -1,6 +1,6 @@
 // Geometry solvers of the SLAM core against exact synthetic truth: triangulation, two-view
 // initialization (and its refusal of a pure rotation), pose-only optimization with outliers, and
-// bundle adjustment from perturbed starts.
+// bundle adjustment from perturbed starts, also when asked to stop before its first step.
 #include <algorithm>
 #include <atomic>
 #include <random>
