@@ -52,13 +52,13 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
     if (candidate_sigma > 0 && candidate_sigma != context.aligned_sigma) {
         SlamContext other_context = context;
         other_context.aligned_sigma = candidate_sigma;
-        PreparedBundle other = std::move(*prepare_global_bundle(other_context, map));
-        if (solve_bundle(other_context, other, {.iterations = iterations})) {
+        std::optional<PreparedBundle> other = prepare_global_bundle(other_context, map);
+        if (other && solve_bundle(other_context, *other, {.iterations = iterations})) {
             result.spread_default = spread_of_solution(map, chosen);
-            result.spread_candidate = spread_of_solution(map, other);
+            result.spread_candidate = spread_of_solution(map, *other);
             if (result.spread_default && result.spread_candidate &&
                 *result.spread_candidate < *result.spread_default) {
-                chosen = std::move(other);
+                chosen = std::move(*other);
                 result.aligned_sigma = candidate_sigma;
             }
         }

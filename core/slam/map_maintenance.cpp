@@ -84,9 +84,7 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
 bool solve_bundle(const SlamContext& ctx, PreparedBundle& bundle, const optimize::BaOptions& options) {
     if (bundle.problem.observations.empty())
         return false;
-    optimize::BaOptions robust = options;
-    robust.robust = true;
-    return optimize::bundle_adjust(ctx.camera, bundle.problem, robust);
+    return optimize::bundle_adjust(ctx.camera, bundle.problem, options);
 }
 
 int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& bundle) {

@@ -2,7 +2,6 @@
 // Bundle adjustment over the map's keyframes and points, written back with outlier observations
 // removed. Used at initialization (global) and by local mapping (local).
 
-#include <atomic>
 #include <optional>
 #include <set>
 #include <vector>
@@ -15,9 +14,8 @@ namespace blindnav::slam {
 
 // Optimizes keyframes `active` and every point they observe; other keyframes observing those points
 // are held fixed, and so is `gauge` (the first keyframe fixes the map's frame). In three steps, so
-// that the solve (the slow part) runs without the map's lock while
-// tracking goes on: prepare and apply under the lock, solve outside it. apply skips keyframes and
-// points culled in between.
+// that the solve (the slow part) runs without the map's lock while tracking goes on: prepare and
+// apply under the lock, solve outside it. apply skips keyframes and points culled in between.
 struct PreparedBundle {
     optimize::BaProblem problem;
     std::vector<data::KeyframeId> cameras;
@@ -25,8 +23,8 @@ struct PreparedBundle {
 };
 PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
                               const std::set<data::KeyframeId>& active, data::KeyframeId gauge);
-// Solves with the robust kernel; `options.stop`, when given, cuts the solve short (see
-// optimize::BaOptions).
+// `options.stop`, when given, cuts the solve short (see optimize::BaOptions); false when there is
+// nothing to solve or the solver failed.
 bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, const optimize::BaOptions& options);
 // Writes the solution back and removes the outlier observations; returns how many it removed.
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <thread>
 
@@ -71,8 +72,7 @@ void describe_broken_run(const slam::Recorder& rec, const io::Trajectory& gt) {
     std::cerr << "  loops " << rec.loops() << ", final adjustment at sigma " << fa.aligned_sigma
               << ", keyframe ATE " << keyframes.stats.rmse << " m (frames " << frames.stats.rmse << " m)\n";
     std::vector<std::size_t> order(frames.errors.size());
-    for (std::size_t i = 0; i < order.size(); ++i)
-        order[i] = i;
+    std::iota(order.begin(), order.end(), std::size_t{0});
     std::sort(order.begin(), order.end(),
               [&](std::size_t a, std::size_t b) { return frames.errors[a] > frames.errors[b]; });
     std::vector<const slam::FrameRecord*> tracked;
@@ -337,11 +337,12 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
         rec.process(img.grey, Timestamp::from_seconds(img.t));
     }
     rec.finish();
-    const RecordRun r = summarize(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
+    const io::Trajectory gt = io::read_trajectory((dir / "groundtruth_tum.txt").string());
+    const RecordRun r = summarize(rec, gt);
     std::cerr << "KITTI 07 threaded at 10 Hz: " << r.tracked << "/" << r.frames << " tracked, " << r.keyframes
               << " keyframes, ATE " << r.ate_rmse << " m\n";
     if (r.ate_rmse > 0.4)
-        describe_broken_run(rec, io::read_trajectory((dir / "groundtruth_tum.txt").string()));
+        describe_broken_run(rec, gt);
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
     // Under a sanitizer tracking runs several times slower than the camera's 10 Hz (TSan: 54
     // keyframes, 0.395 m): the run is kept for the race and memory checks, the bars are for a
