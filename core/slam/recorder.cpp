@@ -172,6 +172,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
             f.reference = b.reference;
             f.camera_from_reference = b.camera_from_reference;
             f.note = "localized after initialization";
+            f.backfilled = true;
         }
     }
     for (data::KeyframeId id : pending_)

@@ -73,7 +73,10 @@ struct FrameRecord {
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();  // at tracking time
     int inliers = 0;
-    std::string note;       // why initializing or lost
+    std::string note;  // why initializing or lost
+    // Seen while initializing and tracked only once the first map existed (the first keyframe's
+    // frame among them): the live result was `initializing`.
+    bool backfilled = false;
     double extract_ms = 0;  // feature extraction
     double track_ms = 0;    // extraction + tracking (mapping excluded)
 };

@@ -167,6 +167,8 @@ TrackResult Tracker::initialize(Frame& frame) {
         last_keyframe_frame_ = frame.index;
         r.inliers = k2->tracked_points();
         r.reference = reference_kf_;
+        // The reference frame is the first keyframe itself: report it tracked too.
+        r.backfilled.push_back({init_reference_->index, initial->first, Eigen::Isometry3d::Identity()});
         backfill(r, initial->first, initial->second, frame.index);
     }
     on_keyframe_(initial->first);

@@ -24,7 +24,8 @@ struct TrackResult {
     data::KeyframeId reference = data::kNone;
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();  // valid when ok
     std::string note;  // why initializing/lost, for people
-    // Frames seen while initializing, localized once the first map exists (record mode only).
+    // Frames seen while initializing (the first keyframe's own frame included), localized once the
+    // first map exists (record mode only).
     struct Backfilled {
         std::uint64_t index;
         data::KeyframeId reference;

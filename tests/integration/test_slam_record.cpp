@@ -32,7 +32,7 @@ io::Trajectory to_trajectory(const std::vector<std::pair<Timestamp, Eigen::Isome
 
 struct RecordRun {
     std::size_t frames = 0, tracked = 0;
-    long first_ok = -1;  // frame index
+    long first_ok = -1;  // the frame that initialized the map (frames before it are backfilled)
     std::size_t tracked_after_init = 0, frames_after_init = 0;
     double ate_rmse = 0;
     double length_m = 0;
@@ -46,7 +46,7 @@ RecordRun summarize(const slam::Recorder& rec, const io::Trajectory& gt) {
     r.frames = rec.frames().size();
     for (const auto& f : rec.frames()) {
         const bool ok = f.state == slam::TrackingState::ok;
-        if (ok && r.first_ok < 0)
+        if (ok && !f.backfilled && r.first_ok < 0)
             r.first_ok = static_cast<long>(f.index);
         if (ok)
             ++r.tracked;
@@ -246,6 +246,47 @@ TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
     // Measured 18.7-36.5 mm (0.10-0.21 %) with mapping beside tracking, once 45 mm (0.26 %): when the
     // loop is found depends on how far mapping lags. Held at 0.45 % (without loop closing: 0.69 %).
     EXPECT_LE(r.ate_rmse / r.length_m, 0.0045);
+}
+
+// The frames seen while the map initializes, the first keyframe's own frame among them, are in the
+// recording's trajectory: the first frame of a walk was once left out of it (159 of KITTI's 160).
+TEST(SlamRecord, TheFramesSeenWhileInitializingAreTracked) {
+    sim::Simulation simulation(test::route_scene("straight"), {},
+                               sim::load_photos(test::shared_path("photos").string()));
+    slam::Recorder rec(test::camera_settings(simulation), {.sequential = true});
+    io::Trajectory gt;
+    cv::Mat grey;
+    for (std::size_t i = 0; i < 45; ++i) {
+        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
+        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
+        rec.process(grey, Timestamp::from_seconds(f.t));
+        gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+    }
+    rec.finish();
+    const auto order = rec.map().keyframes_in_order();
+    ASSERT_GE(order.size(), 2u);
+    const data::Keyframe& first = *rec.map().keyframe(order[0]);
+    const data::Keyframe& second = *rec.map().keyframe(order[1]);
+    ASSERT_LT(first.frame_index(), second.frame_index());
+    std::cerr << "initialized from frame " << first.frame_index() << " at frame " << second.frame_index()
+              << "\n";
+    for (const slam::FrameRecord& f : rec.frames()) {
+        const bool before = f.index < second.frame_index();
+        if (f.index >= first.frame_index()) {
+            EXPECT_EQ(f.state, slam::TrackingState::ok) << "frame " << f.index;
+        }
+        EXPECT_EQ(f.backfilled, f.index >= first.frame_index() && before) << "frame " << f.index;
+    }
+    // The first keyframe's frame sits at the first keyframe, and it moved from there as the truth did.
+    const auto trajectory = rec.trajectory();
+    const auto at_first = std::find_if(trajectory.begin(), trajectory.end(),
+                                       [&](const auto& p) { return p.first == first.stamp(); });
+    ASSERT_NE(at_first, trajectory.end());
+    EXPECT_LT((at_first->second.matrix() - first.camera_to_world().matrix()).norm(), 1e-9);
+    const double walked = (gt[second.frame_index()].camera_to_world.translation() -
+                           gt[first.frame_index()].camera_to_world.translation())
+                              .norm();
+    EXPECT_LT(relative_error(rec, gt, first.frame_index(), second.frame_index()), 0.05 * walked);
 }
 
 TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {

@@ -157,17 +157,20 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
         if (a.grey_jitter > 0)
             sim::add_grey_jitter(grey, static_cast<std::uint64_t>(a.grey_jitter), i);
-        const slam::FrameRecord& fr = recorder.process(grey, Timestamp::from_seconds(f.t));
-        if (fr.state == slam::TrackingState::ok) {
-            ++r.tracked;
-            if (r.first_ok < 0)
-                r.first_ok = static_cast<int>(i);
-        }
+        recorder.process(grey, Timestamp::from_seconds(f.t));
         truth.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
         progress.update(i + 1, n);
     }
     recorder.finish();
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Counted at the end: the frames seen while initializing are tracked once the map exists.
+    for (const slam::FrameRecord& fr : recorder.frames()) {
+        if (fr.state != slam::TrackingState::ok)
+            continue;
+        ++r.tracked;
+        if (r.first_ok < 0 && !fr.backfilled)
+            r.first_ok = static_cast<int>(fr.index);
+    }
     io::Trajectory estimate;
     for (const auto& [stamp, pose] : recorder.trajectory())
         estimate.push_back({stamp.seconds(), pose});
