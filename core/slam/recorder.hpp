@@ -50,13 +50,16 @@ struct RecorderOptions {
     // tightly (issue 4's third and fourth notes of 2026-12-18; see aligned_error_model.hpp).
     double aligned_observation_sigma = 1.0;
     // Observations of a point from directions within this many degrees of each other share one
-    // observation's weight in adjustments (SlamContext::shared_view_deg; 0 = off). A research knob,
-    // off: at 3 (issue 4's third note of 2026-12-18) KITTI 07 goes 0.283 -> 0.228 m (five runs with
-    // nudged ORB settings: 0.28-0.31 -> 0.22-0.24 m; threaded 0.30-0.33 -> 0.28-0.30) and the
-    // synthetic routes over seeds 1-6 stay about the same on average (U, square, L mean 0.199 ->
-    // 0.207 %: U better, L worse), but the square walked past its start closes worse (0.09 -> 0.15 %,
-    // start/revisit gap 25 mm against the issue's 20), with or without a time limit on sharing.
-    double shared_view_deg = 0.0;
+    // observation's weight in adjustments (SlamContext::shared_view_deg; 0 = off). On since
+    // 2026-12-22, at 2: KITTI 07 sequential 0.288 -> 0.240 m (ORB settings nudged to 1900 / 2100 /
+    // 2200 features: 0.311 / 0.281 / 0.299 -> 0.252 / 0.301 / 0.219), threaded at its own pace
+    // 0.285-0.300 -> 0.233-0.246 m (3 runs each; 0.233-0.250 over 6 with another run beside it);
+    // the synthetic routes over seeds 1-6 (30 runs): 6 over the 0.15 % bar -> 3, route means
+    // straight 0.033 -> 0.044 %, L 0.092 -> 0.098, U 0.165 -> 0.149, square 0.119 -> 0.115, zigzag
+    // 0.041 -> 0.062; the square walked past its start closes 13 -> 16 mm apart (the issue's bar
+    // is 20). At 3 (issue 4's third note of 2026-12-18, and again here: U, square, L seeds 1-3
+    // mean 0.121 -> 0.137 %, 4 of 9 over the bar) the synthetic routes and that loop get worse.
+    double shared_view_deg = 2.0;
     // The final adjustment is also solved with aligned observations at this sigma, and the map
     // keeps whichever solution leaves the floor more level (final_adjustment.hpp; 0 = off). Over
     // U, square and L seeds 1-3 with grey jitters 0-2 (27 runs, 2026-12-21) the floor chose it 25

@@ -124,15 +124,17 @@ class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 // loop (0.147 %, 0.296 %) do not on every seed. Since the final adjustment lets the floor choose the
 // weight of aligned observations (slam/final_adjustment.hpp, 2026-12-21; seeds 1-3 x grey jitters
 // 0-2), the medians are U 0.144 %, square 0.105 %, L 0.083 %, with 6 of 27 runs still over the bar
-// (U up to 0.235 %, square up to 0.273 %). Seed 3, here, measures L 0.072 %, U 0.144 %, square
-// 0.197 % (0.162, 0.144 and 0.296 % before): held at 0.15 %, 0.25 % and 0.3 % so that they cannot
-// get worse unnoticed. The square cannot be closed as rendered: its walk ends where it began
-// but facing 90 degrees away, so no view of the end shares anything with the start (measured: 60-70
-// descriptor pairs, none geometrically consistent).
+// (U up to 0.235 %, square up to 0.273 %). Since alike views share their weight
+// (RecorderOptions::shared_view_deg, 2026-12-22; seeds 1-6, all five routes): 3 of 30 runs over the
+// bar (L 0.154 %, U 0.186 and 0.225 %), against 6 of 30 without. Seed 3, here, measures L 0.083 %,
+// U 0.225 %, square 0.127 % (0.072, 0.145 and 0.198 % without sharing): held at 0.15 %, 0.25 % and
+// 0.15 % so that they cannot get worse unnoticed. The square cannot be closed as rendered: its walk ends
+// where it began but facing 90 degrees away, so no view of the end shares anything with the start (measured:
+// 60-70 descriptor pairs, none geometrically consistent).
 INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
                          ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015},
                                            RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.0025},
-                                           RouteBar{"square", 0.003}),
+                                           RouteBar{"square", 0.0015}),
                          [](const auto& info) { return std::string(info.param.route); });
 
 // Under ctest this test also stores each map for the programs that walk the routes' navigate passes
@@ -311,13 +313,16 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
 // drifts less. On L seed 3 (measured 2026-12-21) the floor chooses the tight weights (spread 1.17 ->
 // 0.62 %) and the error against the truth falls with it (0.164 -> 0.072 %). The choice is judged
 // here on the truth, which the recorder never sees: it must keep the solution that is also nearer
-// the truth, and leave the map as an adjustment at that weight alone would.
+// the truth, and leave the map as an adjustment at that weight alone would. Views are not shared
+// here (RecorderOptions::shared_view_deg 0): with the default sharing, L seed 3 comes out at
+// 0.084 % with the default weight alone and the choice moves it only to 0.083 %, too little to
+// tell a right choice from a wrong one.
 TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
     const sim::SceneSpec spec = test::route_scene("L");
     std::unique_ptr<slam::Recorder> chosen, plain;
-    const RecordRun with = record_spec(spec, {.sequential = true}, &chosen);
-    const RecordRun without =
-        record_spec(spec, {.sequential = true, .final_candidate_aligned_sigma = 0}, &plain);
+    const RecordRun with = record_spec(spec, {.sequential = true, .shared_view_deg = 0}, &chosen);
+    const RecordRun without = record_spec(
+        spec, {.sequential = true, .shared_view_deg = 0, .final_candidate_aligned_sigma = 0}, &plain);
     const slam::FinalAdjustment& fa = chosen->final_adjustment();
     std::cerr << "L final adjustment: sigma " << fa.aligned_sigma << ", floor spread "
               << 100 * fa.spread_default.value_or(-1) << " % at 1, " << 100 * fa.spread_candidate.value_or(-1)
@@ -350,8 +355,9 @@ TEST(SlamRecord, Kitti07First160) {
     EXPECT_GE(static_cast<double>(r.tracked), 0.98 * static_cast<double>(r.frames));
     // The bar is 0.28 m (ORB-SLAM3 here). Measured 0.336 m with keyframes at least 3 frames
     // apart (0.3 s at 10 Hz, 50 keyframes); 0.283 m since the spacing is counted in time (0.1 s,
-    // 125 keyframes). Held at 0.30 m.
-    EXPECT_LE(r.ate_rmse, 0.30);
+    // 125 keyframes); 0.288 m with the first frame reported too; 0.240 m since alike views share
+    // their weight (RecorderOptions::shared_view_deg; 0.22-0.30 m with the ORB settings nudged).
+    EXPECT_LE(r.ate_rmse, 0.28);
     // The floor keeps KITTI's default weight for aligned observations (the road's height drifts
     // 0.76 % under it, 1.65 % under the tight one, which gave 0.348 m when forced).
     EXPECT_EQ(rec.final_adjustment().aligned_sigma, 1.0);
@@ -401,8 +407,11 @@ TEST(SlamRecord, ThreadedKitti07AtItsOwnPace) {
     // keyframes). Waiting for mapping to be idle instead gave a keyframe every other frame at most
     // (69-73 quiet, 2026-12-20) and 0.34-0.36 m; the keyframe count no longer tells that apart from
     // a loaded machine (two other runs at the same time: 50-67), so it is held at 40, which
-    // catches a mapping thread that stalls. The bar is 0.28 m, met by the median of quiet runs, not
-    // by every run; the ATE is held at 0.45 m, which fails a map broken as those were.
+    // catches a mapping thread that stalls. Those ATEs are from before alike views shared their
+    // weight (RecorderOptions::shared_view_deg, 2026-12-22): since, 0.233-0.246 m quiet (3 runs,
+    // 128-132 keyframes) and 0.233-0.250 m with another run beside it (6 runs, 111-127 keyframes),
+    // under the 0.28 m. The ATE is held at 0.45 m, which fails a map broken as those were
+    // and leaves room for a loaded CI machine.
     EXPECT_GE(r.keyframes, 40u);
     EXPECT_LE(r.ate_rmse, 0.45);
 }

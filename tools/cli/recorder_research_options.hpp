@@ -34,7 +34,7 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
         ->check(CLI::Range(0.05, 10.0));
     cmd->add_option("--shared-view-deg", a.shared_view_deg,
                     "research: observations of a point from directions this close (degrees) share one "
-                    "observation's weight in adjustments (default 0 = off; see "
+                    "observation's weight in adjustments (default 2; 0 = off; see "
                     "slam::RecorderOptions::shared_view_deg)")
         ->check(CLI::Range(0.0, 30.0));
     cmd->add_option("--final-candidate-sigma", a.final_candidate_sigma,
