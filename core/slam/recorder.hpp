@@ -64,8 +64,12 @@ struct RecorderOptions {
     // keeps whichever solution leaves the floor more level (final_adjustment.hpp; 0 = off). Over
     // U, square and L seeds 1-3 with grey jitters 0-2 (27 runs, 2026-12-21) the floor chose it 25
     // times; route medians U .231 -> .144 %, square .207 -> .105 %, L .111 -> .083 %. On KITTI 07
-    // it keeps 1 (0.283 m, unchanged): forced, the tight solution gives 0.348 m.
-    double final_candidate_aligned_sigma = 0.2;
+    // it keeps 1 (0.283 m, unchanged): forced, the tight solution gives 0.348 m. 0.05 since
+    // 2026-12-22 (views shared, `eval routes` on all five routes, seeds 1-6): 30 of 30 runs under
+    // the 0.15 % bar, against 27 at 0.2; U, square and L seeds 1-4 mean 0.126 % at 0.2, 0.101 at
+    // 0.1, 0.085 at 0.05, 0.080 at 0.02, 0.151 at 0.35 (the floor chose the candidate in 47 of 48).
+    // KITTI 07 still keeps 1 (the floor is measured under one solution only).
+    double final_candidate_aligned_sigma = 0.05;
 };
 
 struct FrameRecord {

@@ -33,8 +33,8 @@ INSTANTIATE_TEST_SUITE_P(Routes, LocalizeRoute,
                          // loop (not closed) since the final adjustment lets the floor choose the weight
                          // of aligned observations (slam/final_adjustment.hpp): 2.2/6.0 cm, against
                          // 3.1/8.9 cm with the default weight alone (map ATE 3.0 against 4.5 cm).
-                         // Since alike views share their weight (2026-12-22): U 2.1/4.7 cm, square
-                         // 1.7/3.7 cm, the others under 1 cm median.
+                         // Since alike views share their weight and the final candidate is 0.05
+                         // (2026-12-22): U 1.2/2.5 cm, square 1.2/2.6 cm, the others under 1 cm median.
                          ::testing::Values(RouteCase{"straight", 0.03, 0.10}, RouteCase{"L", 0.03, 0.10},
                                            RouteCase{"U", 0.03, 0.10}, RouteCase{"square", 0.03, 0.10},
                                            RouteCase{"zigzag", 0.03, 0.10}),

@@ -126,14 +126,15 @@ class SyntheticRoute : public ::testing::TestWithParam<RouteBar> {};
 // 0-2), the medians are U 0.144 %, square 0.105 %, L 0.083 %, with 6 of 27 runs still over the bar
 // (U up to 0.235 %, square up to 0.273 %). Since alike views share their weight
 // (RecorderOptions::shared_view_deg, 2026-12-22; seeds 1-6, all five routes): 3 of 30 runs over the
-// bar (L 0.154 %, U 0.186 and 0.225 %), against 6 of 30 without. Seed 3, here, measures L 0.083 %,
-// U 0.225 %, square 0.127 % (0.072, 0.145 and 0.198 % without sharing): held at 0.15 %, 0.25 % and
-// 0.15 % so that they cannot get worse unnoticed. The square cannot be closed as rendered: its walk ends
-// where it began but facing 90 degrees away, so no view of the end shares anything with the start (measured:
-// 60-70 descriptor pairs, none geometrically consistent).
+// bar (L 0.154 %, U 0.186 and 0.225 %), against 6 of 30 without; and since the final candidate is
+// 0.05 (RecorderOptions::final_candidate_aligned_sigma), 0 of 30 (worst U 0.137 %, square 0.140 %).
+// Seed 3, here, measures L 0.069 %, U 0.137 %, square 0.091 %: all held at the 0.15 %.
+// The square cannot be closed as rendered: its walk ends where it began but facing 90 degrees
+// away, so no view of the end shares anything with the start (measured: 60-70 descriptor pairs,
+// none geometrically consistent).
 INSTANTIATE_TEST_SUITE_P(Routes, SyntheticRoute,
                          ::testing::Values(RouteBar{"straight", 0.0015}, RouteBar{"L", 0.0015},
-                                           RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.0025},
+                                           RouteBar{"zigzag", 0.0015}, RouteBar{"U", 0.0015},
                                            RouteBar{"square", 0.0015}),
                          [](const auto& info) { return std::string(info.param.route); });
 
@@ -310,28 +311,28 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
 
 // The final adjustment solves the map with aligned observations at their default weight and tight
 // (slam/final_adjustment.hpp), and keeps the solution under which the camera's height over the floor
-// drifts less. On L seed 3 (measured 2026-12-21) the floor chooses the tight weights (spread 1.17 ->
-// 0.62 %) and the error against the truth falls with it (0.164 -> 0.072 %). The choice is judged
-// here on the truth, which the recorder never sees: it must keep the solution that is also nearer
-// the truth, and leave the map as an adjustment at that weight alone would. Views are not shared
-// here (RecorderOptions::shared_view_deg 0): with the default sharing, L seed 3 comes out at
-// 0.084 % with the default weight alone and the choice moves it only to 0.083 %, too little to
-// tell a right choice from a wrong one.
+// drifts less. On L seed 3 (measured 2026-12-21, candidate 0.2, views not shared) the floor chose
+// the tight weights (spread 1.17 -> 0.62 %) and the error against the truth fell with it (0.164 ->
+// 0.072 %). With views shared and the candidate at 0.05 (2026-12-22) the default weight alone is
+// better (0.084 %) and the choice still takes it to 0.069 % (spread 0.78 -> 0.59 %). The choice is
+// judged here on the truth, which the recorder never sees: it must keep the solution that is also
+// nearer the truth, and leave the map as an adjustment at that weight alone would.
 TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
     const sim::SceneSpec spec = test::route_scene("L");
+    const double candidate = slam::RecorderOptions{}.final_candidate_aligned_sigma;
     std::unique_ptr<slam::Recorder> chosen, plain;
-    const RecordRun with = record_spec(spec, {.sequential = true, .shared_view_deg = 0}, &chosen);
-    const RecordRun without = record_spec(
-        spec, {.sequential = true, .shared_view_deg = 0, .final_candidate_aligned_sigma = 0}, &plain);
+    const RecordRun with = record_spec(spec, {.sequential = true}, &chosen);
+    const RecordRun without =
+        record_spec(spec, {.sequential = true, .final_candidate_aligned_sigma = 0}, &plain);
     const slam::FinalAdjustment& fa = chosen->final_adjustment();
     std::cerr << "L final adjustment: sigma " << fa.aligned_sigma << ", floor spread "
               << 100 * fa.spread_default.value_or(-1) << " % at 1, " << 100 * fa.spread_candidate.value_or(-1)
-              << " % at 0.2; ATE " << 100 * with.ate_rmse / with.length_m << " % against "
+              << " % at " << candidate << "; ATE " << 100 * with.ate_rmse / with.length_m << " % against "
               << 100 * without.ate_rmse / without.length_m << " % with the default weight only\n";
     ASSERT_TRUE(fa.spread_default && fa.spread_candidate) << "the floor was not measured";
-    EXPECT_EQ(fa.aligned_sigma, 0.2);
+    EXPECT_EQ(fa.aligned_sigma, candidate);
     EXPECT_LT(*fa.spread_candidate, *fa.spread_default);
-    EXPECT_LT(with.ate_rmse, 0.8 * without.ate_rmse);
+    EXPECT_LT(with.ate_rmse, 0.9 * without.ate_rmse);
     // Without a candidate nothing is compared, and the map keeps the default weight.
     EXPECT_EQ(plain->final_adjustment().aligned_sigma, 1.0);
     EXPECT_FALSE(plain->final_adjustment().spread_candidate.has_value());

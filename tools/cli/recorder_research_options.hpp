@@ -39,7 +39,7 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
         ->check(CLI::Range(0.0, 30.0));
     cmd->add_option("--final-candidate-sigma", a.final_candidate_sigma,
                     "research: the final adjustment also tries aligned observations at this sigma and keeps "
-                    "the solution whose floor stays more level (default 0.2; 0 = off; see "
+                    "the solution whose floor stays more level (default 0.05; 0 = off; see "
                     "slam/final_adjustment.hpp)")
         ->check(CLI::Range(0.0, 10.0));
 }
