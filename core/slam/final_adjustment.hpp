@@ -4,7 +4,8 @@
 //
 // Why: the weight of aligned observations (SlamContext::aligned_sigma) pulls the two data sets
 // with exact or surveyed truth opposite ways (issue 4's notes since 2026-12-18). On the synthetic
-// walks, tight weights (0.2, since 2026-12-22 0.05) take most drift out of the turns; on KITTI 07 they cost 0.28 -> 0.35 m.
+// walks, tight weights (0.2; 0.05 since 2026-12-22) take most drift out of the turns; on KITTI 07
+// they cost 0.28 -> 0.35 m.
 // No statistic of the map's own residuals told the two apart, because the map bends to fit its
 // observations. The floor is outside that loop: a walker's eye (or a car's camera) stays at one
 // height above it, so a map whose scale drifts shows the camera's height over the floor changing

@@ -67,7 +67,8 @@ struct RecorderOptions {
     // it keeps 1 (0.283 m, unchanged): forced, the tight solution gives 0.348 m. 0.05 since
     // 2026-12-22 (views shared, `eval routes` on all five routes, seeds 1-6): 30 of 30 runs under
     // the 0.15 % bar, against 27 at 0.2; U, square and L seeds 1-4 mean 0.126 % at 0.2, 0.101 at
-    // 0.1, 0.085 at 0.05, 0.080 at 0.02, 0.151 at 0.35 (the floor chose the candidate in 47 of 48).
+    // 0.1, 0.085 at 0.05, 0.080 at 0.02, 0.151 at 0.35 (the floor chose the candidate in 12 of 12
+    // at 0.05, 11 of 12 at 0.1).
     // KITTI 07 still keeps 1 (the floor is measured under one solution only).
     double final_candidate_aligned_sigma = 0.05;
 };

@@ -256,16 +256,10 @@ TEST(SlamRecord, ThreadedLoopClosingStaysWithinTheSameBars) {
 TEST(SlamRecord, TheFramesSeenWhileInitializingAreTracked) {
     sim::Simulation simulation(test::route_scene("straight"), {},
                                sim::load_photos(test::shared_path("photos").string()));
-    slam::Recorder rec(test::camera_settings(simulation), {.sequential = true});
     io::Trajectory gt;
-    cv::Mat grey;
-    for (std::size_t i = 0; i < 45; ++i) {
-        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
-        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
-        rec.process(grey, Timestamp::from_seconds(f.t));
-        gt.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
-    }
-    rec.finish();
+    const std::unique_ptr<slam::Recorder> recorder =
+        test::record_pass(simulation, {.sequential = true}, &gt, 45);
+    const slam::Recorder& rec = *recorder;
     const auto order = rec.map().keyframes_in_order();
     ASSERT_GE(order.size(), 2u);
     const data::Keyframe& first = *rec.map().keyframe(order[0]);
@@ -274,11 +268,11 @@ TEST(SlamRecord, TheFramesSeenWhileInitializingAreTracked) {
     std::cerr << "initialized from frame " << first.frame_index() << " at frame " << second.frame_index()
               << "\n";
     for (const slam::FrameRecord& f : rec.frames()) {
-        const bool before = f.index < second.frame_index();
         if (f.index >= first.frame_index()) {
             EXPECT_EQ(f.state, slam::TrackingState::ok) << "frame " << f.index;
         }
-        EXPECT_EQ(f.backfilled, f.index >= first.frame_index() && before) << "frame " << f.index;
+        EXPECT_EQ(f.backfilled, f.index >= first.frame_index() && f.index < second.frame_index())
+            << "frame " << f.index;
     }
     // The first keyframe's frame sits at the first keyframe, and it moved from there as the truth did.
     const auto trajectory = rec.trajectory();

@@ -1,5 +1,6 @@
 #include "tests/support/recorded_route.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -79,10 +80,11 @@ camera::CameraSettings camera_settings(const sim::Simulation& simulation) {
 }
 
 std::unique_ptr<slam::Recorder> record_pass(sim::Simulation& simulation, const slam::RecorderOptions& options,
-                                            io::Trajectory* truth) {
+                                            io::Trajectory* truth, std::size_t max_frames) {
     auto rec = std::make_unique<slam::Recorder>(camera_settings(simulation), options);
     cv::Mat grey;
-    for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i) {
+    const std::size_t frames = std::min(max_frames, simulation.frame_count(sim::Pass::record));
+    for (std::size_t i = 0; i < frames; ++i) {
         const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
         cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
         rec->process(grey, Timestamp::from_seconds(f.t));

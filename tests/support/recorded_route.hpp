@@ -7,7 +7,9 @@
 // the map is recorded in the calling process: the same map, only slower. The files are rewritten on
 // every ctest run, so a map from older code is never used.
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +31,10 @@ sim::SceneSpec route_scene(const std::string& route);
 camera::CameraSettings camera_settings(const sim::Simulation& simulation);
 
 // Records `simulation`'s record pass as `blindnav record` would (grey frames, finished); `truth`, if
-// given, receives each frame's true pose.
+// given, receives each frame's true pose. `max_frames` stops the walk early.
 std::unique_ptr<slam::Recorder> record_pass(sim::Simulation& simulation, const slam::RecorderOptions& options,
-                                            io::Trajectory* truth = nullptr);
+                                            io::Trajectory* truth = nullptr,
+                                            std::size_t max_frames = std::numeric_limits<std::size_t>::max());
 
 // What a test needs of a recorded route: the map file as `blindnav record` writes it (with its
 // place-recognition vocabulary, features without a map point dropped) and the record pass's own
