@@ -25,7 +25,7 @@ struct ExtraSurface {
 
 struct Excursion {
     double start_s = 0;   // arc length along the route where the walker starts stepping aside
-    double duration = 3;  // seconds, out and back
+    double duration = 3;  // seconds, out and back: spans duration * speed metres of route
     double offset = 1.0;  // metres; > 0 to the right of the direction of travel
 };
 

@@ -33,8 +33,9 @@ std::vector<Corner> corners_of(const std::vector<Eigen::Vector2d>& route,
     return out;
 }
 
-// Excursions of 0.8-1.2 m (indoors: as far as the corridor allows) lasting 2-4 s, after the
-// first 2.5 m and before the last 1.5 m. One that spans a corner swings to the outside of the
+// Excursions of 0.8-1.2 m (indoors: as far as the corridor allows), stepping out over
+// kRampPerOffset metres of route per metre and back the same, with 0.5-1.5 m aside between, after
+// the first 2.5 m and before the last 1.5 m. One that spans a corner swings to the outside of the
 // turn, as people cut no corners when stepping round something.
 std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Polyline2d& centre,
                                        double speed, cv::RNG& rng) {
@@ -45,7 +46,8 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
     std::vector<Excursion> out;
     for (int attempt = 0; attempt < 2000 && static_cast<int>(out.size()) < wanted; ++attempt) {
         Excursion e;
-        e.duration = rng.uniform(2.0, 4.0);
+        const double magnitude = rng.uniform(0.8, std::max(0.81, max_offset));
+        e.duration = (2 * kRampPerOffset * magnitude + rng.uniform(0.5, 1.5)) / speed;
         double side = rng.uniform(0, 2) == 0 ? -1.0 : 1.0;
         e.start_s = rng.uniform(2.5, std::max(2.51, length - 1.5 - e.duration * speed));
         const double end = e.start_s + e.duration * speed;
@@ -54,7 +56,7 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
         bool ok = true;
         for (const Corner& c : corners) {
             if (c.s > e.start_s - 0.8 && c.s < end + 0.8) {
-                if (c.s > e.start_s - 0.8 && c.s < e.start_s + 0.8 * speed)
+                if (c.s > e.start_s - 0.8 && c.s < e.start_s + kRampPerOffset * magnitude)
                     ok = false;  // not while stepping out
                 side = c.outside;
             }
@@ -69,7 +71,7 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
         }
         if (!ok)
             continue;
-        e.offset = side * rng.uniform(0.8, std::max(0.81, max_offset));
+        e.offset = side * magnitude;
         out.push_back(e);
     }
     std::sort(out.begin(), out.end(),

@@ -1,5 +1,6 @@
 #include "core/sim/walker.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -17,29 +18,74 @@ double smoothstep(double x) {
     return x * x * (3 - 2 * x);
 }
 
-// Ground position and eye height at time t (before head rotation).
+// Ground position at arc length s along the centre path (before head sway).
+Eigen::Vector2d ground_at(const WalkPlan& plan, double s) {
+    const Eigen::Vector2d dir = plan.centre.direction_at(s);
+    Eigen::Vector2d g = plan.centre.point_at(s) + lateral_offset(plan, s) * geometry::right_of(dir);
+    // Along-track start offset fades with the sideways one.
+    const double fade = 1.0 - smoothstep(s / 2.0);
+    return g + fade * plan.start_offset.y() * dir;
+}
+
+// Arc length along the centre path reached at time t. A person keeps their pace over the ground:
+// stepping aside slows their progress along the route instead of speeding them up. The table
+// integrates dt = |dg/ds| ds / speed, with |dg/ds| taken over 5 cm because the offset point steps
+// at each vertex of the rounded path. On the centre line itself progress is speed * t exactly.
+class Progress {
+  public:
+    explicit Progress(const WalkPlan& plan) : speed_(plan.style.speed), length_(plan.centre.length()) {
+        const bool on_centre = plan.excursions.empty() && plan.start_offset.isZero();
+        if (on_centre)
+            return;
+        constexpr double kHalfSpan = 0.025;
+        const int steps = static_cast<int>(std::ceil(length_ / kStep));
+        times_.push_back(0);
+        for (int k = 1; k <= steps; ++k) {
+            const double from = (k - 1) * kStep, to = std::min(length_, k * kStep);
+            const double mid = 0.5 * (from + to);
+            const double a = std::max(0.0, mid - kHalfSpan), b = std::min(length_, mid + kHalfSpan);
+            const double stretch = b > a ? (ground_at(plan, b) - ground_at(plan, a)).norm() / (b - a) : 1.0;
+            times_.push_back(times_.back() + (to - from) * stretch / speed_);
+        }
+    }
+
+    double duration() const { return times_.empty() ? length_ / speed_ : times_.back(); }
+
+    double arc_length_at(double t) const {
+        if (times_.empty())
+            return std::min(speed_ * t, length_);
+        if (t <= 0)
+            return 0;
+        const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+        if (it == times_.end())
+            return length_;
+        const std::size_t k = static_cast<std::size_t>(it - times_.begin());
+        const double u = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+        return std::min(length_, (static_cast<double>(k - 1) + u) * kStep);
+    }
+
+  private:
+    static constexpr double kStep = 0.01;  // m of route per table entry
+    double speed_, length_;
+    std::vector<double> times_;  // time at arc length k * kStep
+};
+
 struct BodyState {
     Eigen::Vector2d ground;
     double s;
     double lateral;
 };
 
-BodyState body_at(const WalkPlan& plan, double t) {
-    const double s = std::min(plan.style.speed * t, plan.centre.length());
-    const double lat = lateral_offset(plan, s);
-    const Eigen::Vector2d dir = plan.centre.direction_at(s);
-    Eigen::Vector2d g = plan.centre.point_at(s) + lat * geometry::right_of(dir);
-    // Along-track start offset fades with the sideways one.
-    const double fade = 1.0 - smoothstep(s / 2.0);
-    g += fade * plan.start_offset.y() * dir;
-    return {g, s, lat};
+BodyState body_at(const WalkPlan& plan, const Progress& progress, double t) {
+    const double s = progress.arc_length_at(t);
+    return {ground_at(plan, s), s, lateral_offset(plan, s)};
 }
 
-Eigen::Isometry3d pose_at(const WalkPlan& plan, double t) {
+Eigen::Isometry3d pose_at(const WalkPlan& plan, const Progress& progress, double t) {
     const HeadStyle& st = plan.style;
-    const BodyState b = body_at(plan, t);
+    const BodyState b = body_at(plan, progress, t);
     // Heading: towards where the body will be 0.6 s later (smooth turns), plus sway.
-    const BodyState ahead = body_at(plan, t + 0.6);
+    const BodyState ahead = body_at(plan, progress, t + 0.6);
     Eigen::Vector2d heading = ahead.ground - b.ground;
     if (heading.norm() < 1e-6)
         heading = plan.centre.direction_at(b.s);
@@ -80,11 +126,15 @@ HeadStyle HeadStyle::random(std::uint64_t seed) {
     return h;
 }
 
+double excursion_ramp(const Excursion& e, double length) {
+    return std::min(0.45 * length, kRampPerOffset * std::abs(e.offset));
+}
+
 double lateral_offset(const WalkPlan& plan, double s) {
     double lat = (1.0 - smoothstep(s / 2.0)) * plan.start_offset.x();
     for (const Excursion& e : plan.excursions) {
         const double length = e.duration * plan.style.speed;
-        const double ramp = std::min(0.35 * length, 0.8 * plan.style.speed);  // ~0.8 s out, 0.8 s back
+        const double ramp = excursion_ramp(e, length);
         const double u = s - e.start_s;
         if (u <= 0 || u >= length)
             continue;
@@ -95,7 +145,8 @@ double lateral_offset(const WalkPlan& plan, double s) {
 
 std::vector<WalkSample> walk(const WalkPlan& plan) {
     std::vector<WalkSample> out;
-    const double duration = plan.centre.length() / plan.style.speed;
+    const Progress progress(plan);
+    const double duration = progress.duration();
     const double dt = 1.0 / plan.fps;
     for (int i = 0;; ++i) {
         const double t = i * dt;
@@ -103,13 +154,14 @@ std::vector<WalkSample> walk(const WalkPlan& plan) {
             break;
         WalkSample w;
         w.t = t;
-        const BodyState b = body_at(plan, t);
+        const BodyState b = body_at(plan, progress, t);
         w.s = b.s;
         w.lateral = b.lateral;
-        w.camera_to_world = pose_at(plan, t);
+        w.camera_to_world = pose_at(plan, progress, t);
         // Angular velocity from a central difference of the rotation (for motion blur).
         const double h = 0.004;
-        const Eigen::Matrix3d r0 = pose_at(plan, t - h).linear(), r1 = pose_at(plan, t + h).linear();
+        const Eigen::Matrix3d r0 = pose_at(plan, progress, t - h).linear();
+        const Eigen::Matrix3d r1 = pose_at(plan, progress, t + h).linear();
         const Eigen::AngleAxisd delta(r0.transpose() * r1);
         w.angular_velocity = delta.axis() * delta.angle() / (2 * h);
         out.push_back(w);

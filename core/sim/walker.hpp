@@ -45,8 +45,18 @@ struct WalkPlan {
     Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();  // fades out over the first metres
 };
 
-// Camera poses at 1/fps from the start until the end of the path.
+// Camera poses at 1/fps from the start until the end of the path, at the style's speed over the
+// ground (so an excursion takes a little longer than the route length it spans / speed).
 std::vector<WalkSample> walk(const WalkPlan& plan);
+
+// An excursion steps out over this many metres of route per metre of offset, and back the same:
+// the path then veers at most atan(1.5 / 2) = 37 degrees off the route (smoothstep's steepest
+// slope is 1.5). People stepping round someone start a couple of metres ahead; a steeper veer
+// (1 m aside over 0.9 m, as here before) also turns the camera onto walls the recording never saw.
+inline constexpr double kRampPerOffset = 2.0;
+
+// Length of route over which excursion e (spanning `length` metres of route) steps out.
+double excursion_ramp(const Excursion& e, double length);
 
 // Lateral offset commanded at arc length s (excursions plus the fading start offset).
 double lateral_offset(const WalkPlan& plan, double s);

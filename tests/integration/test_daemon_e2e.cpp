@@ -264,7 +264,12 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
             cue_kinds.push_back(e.at("kind").get<std::string>());
         }
     }
-    EXPECT_EQ(frames, 320u);
+    // Every image of the walk gave a frame event (a replay is taken as fast as it is consumed).
+    std::size_t images = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir_->file("L/navigate/rgb")))
+        images += entry.path().extension() == ".png";
+    EXPECT_GT(images, 300u);
+    EXPECT_EQ(frames, images);
     EXPECT_GE(localized, 0.95 * static_cast<double>(frames));
     for (const char* kind : {"turn", "off_route", "back_on_route", "arrived"})
         EXPECT_NE(std::find(cue_kinds.begin(), cue_kinds.end(), kind), cue_kinds.end()) << kind;

@@ -56,6 +56,8 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
     std::map<double, int> announced_turn;  // by the turn's place along the route
     std::set<double> eligible_turn;
     double hint = 0;
+    double speaking_until = -1;  // the last cue's speech, at the policy's rate
+    const double speech_seconds_per_char = guidance::CuePolicyOptions{}.speech_seconds_per_char;
     const auto& nav = sim.samples(sim::Pass::navigate);
     for (std::size_t i = 0; i < nav.size(); ++i) {
         const sim::FrameLabel label = sim.label(nav[i].camera_to_world, hint, nullptr);
@@ -68,11 +70,15 @@ TEST_P(GuidanceOnTruth, NextStepOffRouteAndLateralDistanceMeetTheBars) {
             turns_ahead.push_back({geometry::to_ground(nav[i].camera_to_world.translation()), cue->text});
             ++announced_turn[g.turn_ahead->s];
         }
-        // A turn must be announced if the walker was on the route somewhere 2.2-3.8 m before it (an
-        // excursion there is said instead, and the turn itself follows).
+        // A turn must be announced if the walker was on the route somewhere 2.2-3.8 m before it
+        // with nothing else being said (an excursion there, or the "Back on route" at its end, is
+        // said instead, and the turn itself follows).
+        const bool speaking = nav[i].t < speaking_until || (cue && cue->earcon != "turn_ahead");
         if (g.turn_ahead && !g.off_route && g.turn_ahead->distance_m >= 2.2 &&
-            g.turn_ahead->distance_m <= 3.8)
+            g.turn_ahead->distance_m <= 3.8 && !speaking)
             eligible_turn.insert(g.turn_ahead->s);
+        if (cue)
+            speaking_until = nav[i].t + cue->text.size() * speech_seconds_per_char;
     }
     // Turns announced ahead, against the route's true corners: every corner of 60 degrees or more
     // once, 1.5-5 m before it, on the right side; no announcement ever names the wrong side of the

@@ -2,10 +2,12 @@
 
 #include "core/sim/walker.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
+#include "core/geometry/ground_plane.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "tests/support/test_support.hpp"
@@ -74,11 +76,49 @@ TEST_P(Walks, ExcursionsLeaveTheRouteAndComeBack) {
     for (const Excursion& e : plan.excursions) {
         EXPECT_GE(std::abs(e.offset), 0.8);
         EXPECT_LE(std::abs(e.offset), 1.2);
-        EXPECT_GE(e.duration, 2.0);
-        EXPECT_LE(e.duration, 4.0);
         const double end = e.start_s + e.duration * plan.style.speed;
         EXPECT_LT(std::abs(lateral_offset(plan, end + 0.01)), 0.05);
         EXPECT_NEAR(std::abs(lateral_offset(plan, 0.5 * (e.start_s + end))), std::abs(e.offset), 1e-6);
+    }
+}
+
+// Stepping round something, people veer gently (here at most 37 degrees) rather than sidestep: the
+// walked path's direction over 0.2 s against the centre path's where it is nearest (parallel
+// curves share their tangent there, so corners need no exception). The margin is the head's sway,
+// which turns the camera's path by up to 4.5 degrees.
+TEST_P(Walks, ExcursionsVeerGently) {
+    for (std::uint64_t seed : {3u, 6u}) {
+        Simulation sim = make(GetParam(), seed);
+        const geometry::Polyline2d& centre = sim.plan(Pass::navigate).centre;
+        const auto& nav = sim.samples(Pass::navigate);
+        double worst = 0;
+        for (std::size_t i = 3; i + 3 < nav.size(); ++i) {
+            const Eigen::Vector2d a = geometry::to_ground(nav[i - 3].camera_to_world.translation());
+            const Eigen::Vector2d b = geometry::to_ground(nav[i + 3].camera_to_world.translation());
+            const Eigen::Vector2d along = centre.direction_at(nav[i].s);
+            const double cosine = (b - a).normalized().dot(along);
+            worst = std::max(worst, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / std::numbers::pi);
+        }
+        EXPECT_GT(worst, 15.0) << "seed " << seed << ": no excursion seen";
+        EXPECT_LT(worst, 42.0) << "seed " << seed;
+    }
+}
+
+// A walker keeps their pace over the ground, also while stepping aside (they do not hurry).
+TEST_P(Walks, WalkersKeepTheirPaceOverTheGround) {
+    for (std::uint64_t seed : {3u, 6u}) {
+        Simulation sim = make(GetParam(), seed);
+        for (Pass pass : {Pass::record, Pass::navigate}) {
+            const auto& w = sim.samples(pass);
+            const double speed = sim.plan(pass).style.speed;
+            for (std::size_t i = 0; i + 15 < w.size(); i += 5) {
+                const Eigen::Vector2d a = geometry::to_ground(w[i].camera_to_world.translation());
+                const Eigen::Vector2d b = geometry::to_ground(w[i + 15].camera_to_world.translation());
+                const double pace = (b - a).norm() / (w[i + 15].t - w[i].t);
+                EXPECT_GT(pace, 0.9 * speed) << "seed " << seed << " frame " << i;
+                EXPECT_LT(pace, 1.08 * speed) << "seed " << seed << " frame " << i;
+            }
+        }
     }
 }
 
@@ -110,8 +150,11 @@ TEST_P(Walks, LabelsAgreeWithIndependentGeometry) {
         EXPECT_EQ(f.label.off_route, f.label.lateral_m > 0.60);
         off += f.label.off_route;
         // The commanded offset and the measured one differ by the head's sway and the
-        // recorded walk's own sway only.
-        EXPECT_NEAR(f.label.lateral_m, std::abs(nav[i].lateral), 0.08) << "frame " << i;
+        // recorded walk's own sway only. In the first 2 m the start offset's along-track part can
+        // put the walker behind the recorded start, whose distance is then to the start point.
+        if (nav[i].s > 2.0) {
+            EXPECT_NEAR(f.label.lateral_m, std::abs(nav[i].lateral), 0.08) << "frame " << i;
+        }
         // Angle to the route 1.5 m ahead: positive when the route lies to the right. Where the
         // walker faces along the route while off to one side, the route is ahead on the other
         // side, at about atan(lateral / 1.5) on straight stretches.
@@ -127,7 +170,10 @@ TEST_P(Walks, LabelsAgreeWithIndependentGeometry) {
                 << f.label.signed_lateral_m;
             if (GetParam() == "straight") {
                 const double expected = std::atan2(f.label.lateral_m, 1.5) * 180 / std::numbers::pi;
-                EXPECT_NEAR(std::abs(f.label.angle_to_route_deg), expected, misalign + 1.0) << "frame " << i;
+                // The recorded walk's sway turns its path up to 4.5 degrees at the point nearest the
+                // walker, which moves that point along the route by lateral * sin(4.5) (1.3 degrees at
+                // 0.8 m aside).
+                EXPECT_NEAR(std::abs(f.label.angle_to_route_deg), expected, misalign + 2.0) << "frame " << i;
             }
             ++aligned;
         }

@@ -62,8 +62,9 @@ struct RunResult {
     int first_ok = -1, loops = 0;
     double length_m = 0, ate_m = 0, seconds = 0;
     slam::AlignedErrorStats aligned_errors;  // against the map (core/slam/aligned_error_model.hpp)
-    double final_aligned_sigma = 0;          // what the final adjustment kept (slam/final_adjustment.hpp)
-    double true_scale = 0;                   // metres per map unit, from the alignment with the truth
+    slam::FinalAdjustment
+        final_adjustment;   // the weight it kept, and the floor under each (slam/final_adjustment.hpp)
+    double true_scale = 0;  // metres per map unit, from the alignment with the truth
     // The median of the scales of 3 s stretches, each aligned alone: where the map bends, the
     // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
     double true_local_scale = 0;
@@ -183,7 +184,7 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     r.keyframes = recorder.map().keyframe_count();
     r.loops = recorder.loops();
     r.aligned_errors = slam::measure_aligned_errors(recorder.context(), recorder.map());
-    r.final_aligned_sigma = recorder.final_adjustment().aligned_sigma;
+    r.final_adjustment = recorder.final_adjustment();
     r.length_m = simulation.recorded_path().length();
     std::optional<Sim3> map_to_world;
     if (estimate.size() >= 3) {
@@ -214,6 +215,10 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     return r;
 }
 
+nlohmann::ordered_json percent_or_null(const std::optional<double>& share) {
+    return share ? nlohmann::ordered_json(100 * *share) : nlohmann::ordered_json();
+}
+
 nlohmann::ordered_json to_json(const RunResult& r) {
     nlohmann::ordered_json j{
         {"route", r.route},
@@ -223,7 +228,10 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"first_ok", r.first_ok},
         {"keyframes", r.keyframes},
         {"loops", r.loops},
-        {"final_aligned_sigma", r.final_aligned_sigma},
+        {"final_aligned_sigma", r.final_adjustment.aligned_sigma},
+        {"final_floor_spread_percent",
+         {{"default", percent_or_null(r.final_adjustment.spread_default)},
+          {"candidate", percent_or_null(r.final_adjustment.spread_candidate)}}},
         {"length_m", r.length_m},
         {"ate_mm", 1000 * r.ate_m},
         {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},
