@@ -1,2 +1,2 @@
-add_library(blindnav_feature orb_extractor.cpp brief_pattern.cpp feature_grid.cpp)
+add_library(blindnav_feature orb_extractor.cpp brief_pattern.cpp feature_grid.cpp image_sharpness.cpp)
 target_link_libraries(blindnav_feature PUBLIC blindnav_camera opencv_core PRIVATE opencv_imgproc opencv_features2d)

@@ -1,9 +1,11 @@
 #include "core/slam/localizer.hpp"
 
 #include <chrono>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
+#include "core/feature/image_sharpness.hpp"
 #include "core/place/map_places.hpp"
 #include "core/slam/map_tracking.hpp"
 
@@ -62,12 +64,20 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     frame.reset_matches();
     extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
+    // Measured only on a failing frame (and now and then on a good one, for the reference).
+    std::optional<double> detail;
+    auto blurred = [&] {
+        if (!detail)
+            detail = feature::fine_detail(grey);
+        return sharp_reference_ > 0 && *detail < options_.blurred_share * sharp_reference_;
+    };
+    constexpr const char* kBlurred = "image blurred: moving too fast to see";
     if (static_cast<int>(frame.features.size()) < options_.min_features) {
-        const double mean = cv::mean(grey)[0];
-        return finish(
-            lose(mean < options_.min_mean_intensity
-                     ? "too dark to see"
-                     : "no texture in view (" + std::to_string(frame.features.size()) + " features)"));
+        if (cv::mean(grey)[0] < options_.min_mean_intensity)
+            return finish(lose("too dark to see"));
+        if (blurred())
+            return finish(lose(kBlurred));
+        return finish(lose("no texture in view (" + std::to_string(frame.features.size()) + " features)"));
     }
 
     LocalizationResult r;
@@ -105,13 +115,16 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
             coast.points = last_->points;
             LocalizationResult c;
             c.state = LocalizationState::low_confidence;
-            c.reason = "no map match: position estimated from the last movement";
+            c.reason = blurred() ? std::string(kBlurred) + ": position estimated from the last movement"
+                                 : "no map match: position estimated from the last movement";
             c.world_to_camera = coast.world_to_camera;
             c.reference = reference_;
             last_ = std::move(coast);
             return finish(c);
         }
         ++failed_searches_;
+        if (blurred())
+            return finish(lose(kBlurred));
         return finish(
             lose(had_pose ? "lost the map: no mapped place in view" : "place not recognized in the map"));
     }
@@ -133,6 +146,12 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
         r.reason = "place recognized, confirming";
     } else {
         r.state = LocalizationState::localized;
+        if (sharp_reference_ <= 0 || ++since_sharpness_ >= options_.sharpness_every) {
+            // A short memory: the reference follows the scene's own detail along the walk.
+            const double d = detail ? *detail : feature::fine_detail(grey);
+            sharp_reference_ = sharp_reference_ > 0 ? 0.7 * sharp_reference_ + 0.3 * d : d;
+            since_sharpness_ = 0;
+        }
     }
     unconfirmed_ = r.relocalized && !had_pose;
     last_ = std::move(frame);

@@ -4,7 +4,7 @@
 //   localized       the pose rests on enough map points;
 //   low_confidence  few map matches, or a pose just recovered and not yet confirmed, or dead
 //                   reckoning for a moment (ORB-SLAM's "VO" case, which it hides from its users);
-//   lost            no pose: too dark, no texture, or a place the map does not know.
+//   lost            no pose: too dark, blurred, no texture, or a place the map does not know.
 
 #include <optional>
 #include <string>
@@ -53,6 +53,12 @@ struct LocalizerOptions {
     // can number dozens (see TrackerOptions); place recognition is asked instead.
     double sudden_drop_share = 0.25;
     int sudden_drop_below = 150;
+    // A frame that fails while keeping less than this share of the fine detail of the walk's recent
+    // localized frames (feature::fine_detail) is lost because it is "blurred", not for want of
+    // texture or of a mapped place. Sharp frames of one walk vary by about 0.8-1.25 around their
+    // own average; a 9-15 px smear takes them to 0.46-0.8 (tests/unit/test_image_sharpness.cpp).
+    double blurred_share = 0.7;
+    int sharpness_every = 5;  // localized frames between updates of that reference (0.9 ms each)
 };
 
 class Localizer {
@@ -86,7 +92,9 @@ class Localizer {
     bool unconfirmed_ = false;  // relocalized on the previous frame
     int dead_reckoning_ = 0;
     int failed_searches_ = 0;
-    int last_inliers_ = 0;  // of the last frame with a pose from tracking or recognition
+    int last_inliers_ = 0;        // of the last frame with a pose from tracking or recognition
+    double sharp_reference_ = 0;  // recent localized frames' fine detail (0: not measured yet)
+    int since_sharpness_ = 0;     // localized frames since it was last updated
     std::uint64_t index_ = 0;
 };
 

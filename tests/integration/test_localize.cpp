@@ -1,6 +1,6 @@
 // Localization in a stored route map against exact ground truth: the navigate pass of a synthetic
-// route in the map its record pass built (through the map file), a 1 s blackout, and a walk in a
-// place that is not in the map.
+// route in the map its record pass built (through the map file), a 1 s blackout, a smeared half
+// second, and a walk in a place that is not in the map.
 #include <algorithm>
 
 #include <gtest/gtest.h>
@@ -313,6 +313,45 @@ TEST_F(Localize, ABlackoutIsReportedAtOnceAndRecoveredFrom) {
     }
     ASSERT_GE(recovered_at, 0) << "never localized again after the blackout";
     EXPECT_LE(static_cast<double>(recovered_at - static_cast<long>(blackout_end)) / 30.0, 0.5);
+}
+
+// A smeared half second (a fast head turn's motion blur, 41 px): no wrong pose, the person is told
+// the image is blurred (not that the place is unknown), and the walk is localized again at once.
+TEST_F(Localize, ABlurredMomentIsSaidToBeBlurred) {
+    Loaded l = load();
+    const std::size_t smear_start = 120, smear_end = 135;
+    int untrusted = 0, said_blurred = 0, wrong = 0;
+    long recovered_at = -1;
+    for (std::size_t i = 0; i < 200; ++i) {
+        const sim::RenderedFrame f = sim_->frame(sim::Pass::navigate, i);
+        const bool smeared = i >= smear_start && i < smear_end;
+        cv::Mat grey = grey_of(f.bgr);
+        if (smeared)
+            cv::blur(grey, grey, cv::Size(41, 1));
+        const slam::LocalizationResult r = l.localizer->process(grey, Timestamp::from_seconds(f.t));
+        const bool says_blurred = r.reason.find("blurred") != std::string::npos;
+        if (!smeared) {
+            EXPECT_FALSE(says_blurred) << "frame " << i << ": " << r.reason;
+        } else if (r.state != slam::LocalizationState::localized) {
+            ++untrusted;
+            said_blurred += says_blurred;
+            EXPECT_TRUE(says_blurred || r.reason.find("confirming") != std::string::npos)
+                << "frame " << i << ": " << to_string(r.state) << ": " << r.reason;
+        }
+        if (r.state == slam::LocalizationState::localized) {
+            const Eigen::Vector3d est =
+                map_to_world_->apply(Eigen::Vector3d(r.world_to_camera.inverse().translation()));
+            wrong += (est - f.camera_to_world.translation()).norm() > 0.3;
+        }
+        if (i >= smear_end && recovered_at < 0 && r.state == slam::LocalizationState::localized)
+            recovered_at = static_cast<long>(i);
+    }
+    std::cerr << "smeared frames: " << untrusted << " of " << smear_end - smear_start << " not localized, "
+              << said_blurred << " said blurred; " << wrong << " wrong poses\n";
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(said_blurred, 0);
+    ASSERT_GE(recovered_at, 0) << "never localized again after the smear";
+    EXPECT_LE(static_cast<double>(recovered_at - static_cast<long>(smear_end)) / 30.0, 0.5);
 }
 
 TEST_F(Localize, APlaceThatIsNotInTheMapIsNeverReportedLocalized) {

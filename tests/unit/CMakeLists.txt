@@ -16,6 +16,7 @@ blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIB
 blindnav_test(test_bundle_weights unit SOURCES test_bundle_weights.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_aligned_error_model unit SOURCES test_aligned_error_model.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_patch_alignment unit SOURCES test_patch_alignment.cpp LIBS blindnav_match opencv_imgproc)
+blindnav_test(test_image_sharpness unit SOURCES test_image_sharpness.cpp LIBS blindnav_feature blindnav_sim opencv_imgproc)
 blindnav_test(test_orb_extractor unit SOURCES test_orb_extractor.cpp LIBS blindnav_feature opencv_imgproc opencv_features2d)
 blindnav_test(test_detect_decoders unit SOURCES test_detect_decoders.cpp LIBS blindnav_detect)
 blindnav_test(test_pixel_format unit SOURCES test_pixel_format.cpp LIBS blindnav_camera_drivers opencv_imgcodecs opencv_imgproc)
