@@ -55,8 +55,9 @@ struct LocalizerOptions {
     int sudden_drop_below = 150;
     // A frame that fails while keeping less than this share of the fine detail of the walk's recent
     // localized frames (feature::fine_detail) is lost because it is "blurred", not for want of
-    // texture or of a mapped place. Sharp frames of one walk vary by about 0.8-1.25 around their
-    // own average; a 9-15 px smear takes them to 0.46-0.8 (tests/unit/test_image_sharpness.cpp).
+    // texture or of a mapped place. Sharp frames seconds apart on one walk differ by up to 2x (1.6-3.3),
+    // neighbouring ones by under 20 %, hence a reference that follows the walk; a 9-15 px smear or a
+    // 2 px defocus takes a frame to 0.46-0.8 of its sharp value (tests/unit/test_image_sharpness.cpp).
     double blurred_share = 0.7;
     int sharpness_every = 5;  // localized frames between updates of that reference (0.9 ms each)
 };
