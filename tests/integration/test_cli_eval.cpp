@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -84,6 +85,34 @@ TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
 
 // `eval routes` records a synthetic route per seed and reports each run and their median and worst:
 // two seeds of the straight route, procedural textures (no shared data needed).
+// Threaded at the camera's rate (the product's case): the walk is rendered first, so the recording
+// takes at least the walk's own time and the renderer takes no CPU from mapping meanwhile.
+TEST(CliEvalRoutes, RealTimeGivesTheFramesAtTheCameraRate) {
+    const auto refused =
+        test::run_command(kExe + " eval routes --routes straight --seeds 4 --real-time", true);
+    EXPECT_NE(refused.exit_code, 0);
+    EXPECT_NE(refused.out.find("requires --threaded"), std::string::npos) << refused.out;
+
+    const auto r = test::run_command(
+        kExe + " eval routes --routes straight --seeds 4 --no-photos --threaded --real-time");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::optional<nlohmann::json> run, summary;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+        if (line.empty() || line.front() != '{')
+            continue;
+        const auto j = nlohmann::json::parse(line);
+        (j.at("type") == "run" ? run : summary) = j;
+    }
+    ASSERT_TRUE(run && summary) << r.out;
+    EXPECT_TRUE(summary->at("real_time").get<bool>());
+    const double frames = run->at("frames").get<double>();
+    EXPECT_GT(frames, 200);
+    EXPECT_GE(run->at("seconds").get<double>(), (frames - 1) / 30.0);
+    EXPECT_GE(run->at("tracked").get<double>(), 0.98 * frames);
+    EXPECT_LT(run->at("ate_percent").get<double>(), 0.15);
+}
+
 TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
     const auto r = test::run_command(
         kExe + " eval routes --routes straight --seeds 4,5 --no-photos --truth-check --localize");

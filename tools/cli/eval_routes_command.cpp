@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -42,7 +43,8 @@ struct EvalRoutesArgs {
     std::vector<std::uint64_t> seeds{1, 2, 3};
     std::string textures, traj_dir;
     bool no_photos = false, threaded = false, truth_check = false, localize = false;
-    int features = 0;  // 0: the camera default (2000)
+    bool real_time = false;  // threaded: frames rendered first, then given at the camera's rate
+    int features = 0;        // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
     int grey_jitter = 0;  // 0: off; else the seed of a one-level perturbation of each frame
     RecorderResearchArgs research;
@@ -152,14 +154,39 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     cv::Mat grey;
     Progress progress(route + " seed " + std::to_string(seed));
     const std::size_t n = simulation.frame_count(sim::Pass::record);
+    auto render = [&](std::size_t i, cv::Mat& out) {
+        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
+        cv::cvtColor(f.bgr, out, cv::COLOR_BGR2GRAY);
+        if (a.grey_jitter > 0)
+            sim::add_grey_jitter(out, static_cast<std::uint64_t>(a.grey_jitter), i);
+        truth.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+        return f.t;
+    };
+    // In real time the renderer must not share the CPU with the recording (a camera does not), so
+    // the walk is rendered first: about 0.3 MB per frame.
+    std::vector<std::pair<double, cv::Mat>> rendered;
+    if (a.real_time) {
+        Progress rendering(route + " seed " + std::to_string(seed) + " rendering");
+        rendered.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            rendered[i].first = render(i, rendered[i].second);
+            rendering.update(i + 1, n);
+        }
+    }
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < n; ++i) {
-        const sim::RenderedFrame f = simulation.frame(sim::Pass::record, i);
-        cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
-        if (a.grey_jitter > 0)
-            sim::add_grey_jitter(grey, static_cast<std::uint64_t>(a.grey_jitter), i);
-        recorder.process(grey, Timestamp::from_seconds(f.t));
-        truth.push_back({Timestamp::from_seconds(f.t).seconds(), f.camera_to_world});
+        double t = 0;
+        if (a.real_time) {
+            t = rendered[i].first;
+            grey = rendered[i].second;
+            // As a camera delivers them: frame k not before its time since the first frame.
+            std::this_thread::sleep_until(start +
+                                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                              std::chrono::duration<double>(t - rendered[0].first)));
+        } else {
+            t = render(i, grey);
+        }
+        recorder.process(grey, Timestamp::from_seconds(t));
         progress.update(i + 1, n);
     }
     recorder.finish();
@@ -295,6 +322,7 @@ void run(const EvalRoutesArgs& a) {
     nlohmann::ordered_json summary{{"type", "summary"},
                                    {"seeds", a.seeds},
                                    {"threaded", a.threaded},
+                                   {"real_time", a.real_time},
                                    {"aligned_observations", !a.research.no_align},
                                    {"aligned_sigma", a.research.aligned_sigma},
                                    {"shared_view_deg", a.research.shared_view_deg},
@@ -335,6 +363,11 @@ void add_eval_routes(CLI::App* eval) {
         ->check(CLI::ExistingDirectory);
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
+    cmd->add_flag("--real-time", a->real_time,
+                  "with --threaded: render each walk first, then give its frames at the camera's rate, "
+                  "as a camera would (otherwise frames come as fast as they are rendered, and the "
+                  "renderer takes CPU from mapping)")
+        ->needs("--threaded");
     cmd->add_flag("--localize", a->localize,
                   "also localize each scene's navigate pass in the run's map: share localized, first fix, "
                   "position error median and 95th percentile against the truth (issue 5's bars)");
