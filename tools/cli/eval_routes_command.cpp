@@ -64,8 +64,8 @@ struct RunResult {
     int first_ok = -1, loops = 0;
     double length_m = 0, ate_m = 0, seconds = 0;
     slam::AlignedErrorStats aligned_errors;  // against the map (core/slam/aligned_error_model.hpp)
-    slam::FinalAdjustment
-        final_adjustment;   // the weight it kept, and the floor under each (slam/final_adjustment.hpp)
+    // The weight the final adjustment kept, and the floor under each (slam/final_adjustment.hpp).
+    slam::FinalAdjustment final_adjustment;
     double true_scale = 0;  // metres per map unit, from the alignment with the truth
     // The median of the scales of 3 s stretches, each aligned alone: where the map bends, the
     // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
