@@ -93,8 +93,12 @@ TEST(CliEvalRoutes, RealTimeGivesTheFramesAtTheCameraRate) {
     EXPECT_NE(refused.exit_code, 0);
     EXPECT_NE(refused.out.find("requires --threaded"), std::string::npos) << refused.out;
 
-    const auto r = test::run_command(
-        kExe + " eval routes --routes straight --seeds 4 --no-photos --threaded --real-time");
+    const test::TempDir dir;
+    const auto r =
+        test::run_command(kExe +
+                          " eval routes --routes straight --seeds 4 --no-photos --threaded --real-time "
+                          "--traj-dir " +
+                          dir.path().string());
     ASSERT_EQ(r.exit_code, 0) << r.out;
     std::optional<nlohmann::json> run, summary;
     std::istringstream lines(r.out);
@@ -111,6 +115,18 @@ TEST(CliEvalRoutes, RealTimeGivesTheFramesAtTheCameraRate) {
     EXPECT_GE(run->at("seconds").get<double>(), (frames - 1) / 30.0);
     EXPECT_GE(run->at("tracked").get<double>(), 0.98 * frames);
     EXPECT_LT(run->at("ate_percent").get<double>(), 0.15);
+    // The keyframes written beside the estimate: one per keyframe of the map, each at the time of
+    // a tracked frame and where the estimate has that frame.
+    const io::Trajectory est = io::read_trajectory(dir.file("straight_seed4_est.txt"));
+    const io::Trajectory kf = io::read_trajectory(dir.file("straight_seed4_kf.txt"));
+    EXPECT_EQ(est.size(), run->at("tracked").get<std::size_t>());
+    ASSERT_EQ(kf.size(), run->at("keyframes").get<std::size_t>());
+    for (const io::StampedPose& k : kf) {
+        const auto at = std::find_if(est.begin(), est.end(),
+                                     [&](const io::StampedPose& e) { return std::abs(e.t - k.t) < 1e-6; });
+        ASSERT_NE(at, est.end()) << "keyframe at " << k.t;
+        EXPECT_LT((at->camera_to_world.translation() - k.camera_to_world.translation()).norm(), 1e-6);
+    }
 }
 
 TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {

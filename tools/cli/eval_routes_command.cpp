@@ -206,6 +206,11 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
         const std::string stem = a.traj_dir + "/" + route + "_seed" + std::to_string(seed);
         io::write_tum(stem + "_est.txt", estimate);
         io::write_tum(stem + "_truth.txt", truth);
+        // The map's keyframes alone: tells an error of the map from one of the frames tracked in it.
+        io::Trajectory keyframes;
+        for (const auto& [stamp, pose] : recorder.keyframe_trajectory())
+            keyframes.push_back({stamp.seconds(), pose});
+        io::write_tum(stem + "_kf.txt", keyframes);
     }
     r.frames = n;
     r.keyframes = recorder.map().keyframe_count();
@@ -359,7 +364,8 @@ void add_eval_routes(CLI::App* eval) {
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
     cmd->add_option("--traj-dir", a->traj_dir,
-                    "write each run's estimate and truth here (TUM: ROUTE_seedN_est.txt, _truth.txt)")
+                    "write each run's estimate, keyframes and truth here (TUM: ROUTE_seedN_est.txt, _kf.txt, "
+                    "_truth.txt)")
         ->check(CLI::ExistingDirectory);
     cmd->add_flag("--threaded", a->threaded,
                   "mapping and loop closing in their threads (default: sequential)");
