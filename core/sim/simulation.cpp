@@ -56,7 +56,7 @@ std::vector<Excursion> draw_excursions(const SceneSpec& spec, const geometry::Po
         bool ok = true;
         for (const Corner& c : corners) {
             if (c.s > e.start_s - 0.8 && c.s < end + 0.8) {
-                if (c.s > e.start_s - 0.8 && c.s < e.start_s + kRampPerOffset * magnitude)
+                if (c.s > e.start_s - 0.8 && c.s < e.start_s + excursion_ramp(magnitude, end - e.start_s))
                     ok = false;  // not while stepping out
                 side = c.outside;
             }

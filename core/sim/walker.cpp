@@ -126,15 +126,15 @@ HeadStyle HeadStyle::random(std::uint64_t seed) {
     return h;
 }
 
-double excursion_ramp(const Excursion& e, double length) {
-    return std::min(0.45 * length, kRampPerOffset * std::abs(e.offset));
+double excursion_ramp(double offset, double length) {
+    return std::min(0.45 * length, kRampPerOffset * std::abs(offset));
 }
 
 double lateral_offset(const WalkPlan& plan, double s) {
     double lat = (1.0 - smoothstep(s / 2.0)) * plan.start_offset.x();
     for (const Excursion& e : plan.excursions) {
         const double length = e.duration * plan.style.speed;
-        const double ramp = excursion_ramp(e, length);
+        const double ramp = excursion_ramp(e.offset, length);
         const double u = s - e.start_s;
         if (u <= 0 || u >= length)
             continue;

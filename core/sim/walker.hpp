@@ -55,8 +55,9 @@ std::vector<WalkSample> walk(const WalkPlan& plan);
 // (1 m aside over 0.9 m, as here before) also turns the camera onto walls the recording never saw.
 inline constexpr double kRampPerOffset = 2.0;
 
-// Length of route over which excursion e (spanning `length` metres of route) steps out.
-double excursion_ramp(const Excursion& e, double length);
+// Metres of route over which an excursion of `offset` metres, spanning `length` metres of route,
+// steps out (and back): kRampPerOffset per metre, at most 0.45 of the excursion.
+double excursion_ramp(double offset, double length);
 
 // Lateral offset commanded at arc length s (excursions plus the fading start offset).
 double lateral_offset(const WalkPlan& plan, double s);

@@ -59,7 +59,7 @@ struct LocalizerOptions {
     // neighbouring ones by under 20 %, hence a reference that follows the walk; a 9-15 px smear or a
     // 2 px defocus takes a frame to 0.46-0.8 of its sharp value (tests/unit/test_image_sharpness.cpp).
     double blurred_share = 0.7;
-    int sharpness_every = 5;  // localized frames between updates of that reference (0.9 ms each)
+    int sharpness_every = 5;  // localized frames between updates of that reference (BM_FineDetail: 0.4 ms)
 };
 
 class Localizer {

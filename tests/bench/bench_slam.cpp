@@ -8,6 +8,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/feature/image_sharpness.hpp"
 #include "core/place/map_places.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
@@ -75,6 +76,16 @@ void BM_OpenCvOrbBaseline(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_OpenCvOrbBaseline)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// The localizer's blur measure (feature::fine_detail), taken on failing frames and every 5th
+// localized one: against a frame's ORB extraction above.
+void BM_FineDetail(benchmark::State& state) {
+    auto& f = fixture();
+    std::size_t i = 0;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(feature::fine_detail(f.navigate[i++ % f.navigate.size()]));
+}
+BENCHMARK(BM_FineDetail)->Unit(benchmark::kMillisecond);
 
 // Record mode over the whole straight route, sequential: the per-frame figure includes mapping.
 void BM_RecordRoutePerFrame(benchmark::State& state) {

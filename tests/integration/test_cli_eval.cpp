@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -85,50 +84,6 @@ TEST_F(CliEval, BadInputGivesAClearErrorAndNonZeroExit) {
 
 // `eval routes` records a synthetic route per seed and reports each run and their median and worst:
 // two seeds of the straight route, procedural textures (no shared data needed).
-// Threaded at the camera's rate (the product's case): the walk is rendered first, so the recording
-// takes at least the walk's own time and the renderer takes no CPU from mapping meanwhile.
-TEST(CliEvalRoutes, RealTimeGivesTheFramesAtTheCameraRate) {
-    const auto refused =
-        test::run_command(kExe + " eval routes --routes straight --seeds 4 --real-time", true);
-    EXPECT_NE(refused.exit_code, 0);
-    EXPECT_NE(refused.out.find("requires --threaded"), std::string::npos) << refused.out;
-
-    const test::TempDir dir;
-    const auto r =
-        test::run_command(kExe +
-                          " eval routes --routes straight --seeds 4 --no-photos --threaded --real-time "
-                          "--traj-dir " +
-                          dir.path().string());
-    ASSERT_EQ(r.exit_code, 0) << r.out;
-    std::optional<nlohmann::json> run, summary;
-    std::istringstream lines(r.out);
-    for (std::string line; std::getline(lines, line);) {
-        if (line.empty() || line.front() != '{')
-            continue;
-        const auto j = nlohmann::json::parse(line);
-        (j.at("type") == "run" ? run : summary) = j;
-    }
-    ASSERT_TRUE(run && summary) << r.out;
-    EXPECT_TRUE(summary->at("real_time").get<bool>());
-    const double frames = run->at("frames").get<double>();
-    EXPECT_GT(frames, 200);
-    EXPECT_GE(run->at("seconds").get<double>(), (frames - 1) / 30.0);
-    EXPECT_GE(run->at("tracked").get<double>(), 0.98 * frames);
-    EXPECT_LT(run->at("ate_percent").get<double>(), 0.15);
-    // The keyframes written beside the estimate: one per keyframe of the map, each at the time of
-    // a tracked frame and where the estimate has that frame.
-    const io::Trajectory est = io::read_trajectory(dir.file("straight_seed4_est.txt"));
-    const io::Trajectory kf = io::read_trajectory(dir.file("straight_seed4_kf.txt"));
-    EXPECT_EQ(est.size(), run->at("tracked").get<std::size_t>());
-    ASSERT_EQ(kf.size(), run->at("keyframes").get<std::size_t>());
-    for (const io::StampedPose& k : kf) {
-        const auto at = std::find_if(est.begin(), est.end(),
-                                     [&](const io::StampedPose& e) { return std::abs(e.t - k.t) < 1e-6; });
-        ASSERT_NE(at, est.end()) << "keyframe at " << k.t;
-        EXPECT_LT((at->camera_to_world.translation() - k.camera_to_world.translation()).norm(), 1e-6);
-    }
-}
-
 TEST(CliEvalRoutes, ReportsEachRunAndTheSummary) {
     const auto r = test::run_command(
         kExe + " eval routes --routes straight --seeds 4,5 --no-photos --truth-check --localize");
@@ -225,6 +180,38 @@ std::pair<nlohmann::json, nlohmann::json> single_run(const std::string& args) {
         (j.at("type") == "run" ? run : summary) = j;
     }
     return {run, summary};
+}
+
+// Threaded at the camera's rate (the product's case): the walk is rendered first, so the recording
+// takes at least the walk's own time and the renderer takes no CPU from mapping meanwhile.
+TEST(CliEvalRoutes, RealTimeGivesTheFramesAtTheCameraRate) {
+    const auto refused =
+        test::run_command(kExe + " eval routes --routes straight --seeds 4 --real-time", true);
+    EXPECT_NE(refused.exit_code, 0);
+    EXPECT_NE(refused.out.find("requires --threaded"), std::string::npos) << refused.out;
+
+    const test::TempDir dir;
+    const auto [run, summary] = single_run(
+        "--routes straight --seeds 4 --no-photos --threaded --real-time --traj-dir " + dir.path().string());
+    ASSERT_TRUE(run.is_object() && summary.is_object());
+    EXPECT_TRUE(summary.at("real_time").get<bool>());
+    const double frames = run.at("frames").get<double>();
+    EXPECT_GT(frames, 200);
+    EXPECT_GE(run.at("seconds").get<double>(), (frames - 1) / 30.0);
+    EXPECT_GE(run.at("tracked").get<double>(), 0.98 * frames);
+    EXPECT_LT(run.at("ate_percent").get<double>(), 0.15);
+    // The keyframes written beside the estimate: one per keyframe of the map, each at the time of
+    // a tracked frame and where the estimate has that frame.
+    const io::Trajectory est = io::read_trajectory(dir.file("straight_seed4_est.txt"));
+    const io::Trajectory kf = io::read_trajectory(dir.file("straight_seed4_kf.txt"));
+    EXPECT_EQ(est.size(), run.at("tracked").get<std::size_t>());
+    ASSERT_EQ(kf.size(), run.at("keyframes").get<std::size_t>());
+    for (const io::StampedPose& k : kf) {
+        const auto at = std::find_if(est.begin(), est.end(),
+                                     [&](const io::StampedPose& e) { return std::abs(e.t - k.t) < 1e-6; });
+        ASSERT_NE(at, est.end()) << "keyframe at " << k.t;
+        EXPECT_LT((at->camera_to_world.translation() - k.camera_to_world.translation()).norm(), 1e-6);
+    }
 }
 
 // What aligning keyframe observations to earlier views (slam::ObservationAligner) does, against
