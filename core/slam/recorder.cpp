@@ -1,5 +1,6 @@
 #include "core/slam/recorder.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/slam/map_maintenance.hpp"
@@ -122,6 +123,28 @@ void Recorder::finish() {
         if (options_.final_global_bundle_adjustment)
             final_adjustment_ =
                 final_bundle_adjustment(ctx_, map_, 20, options_.final_candidate_aligned_sigma);
+        refine_frame_poses();
+    }
+}
+
+void Recorder::refine_frame_poses() {
+    // As many points as tracking needs, and half of those the frame was tracked on: a frame whose
+    // points were mostly culled since keeps its tracked pose.
+    const int min_inliers = TrackerOptions{}.min_inliers;
+    for (FrameRecord& f : frames_) {
+        std::vector<PointSighting> sightings;
+        sightings.swap(f.sightings);  // dropped either way
+        if (!options_.refine_frame_poses || f.state != TrackingState::ok || f.keyframe || sightings.empty())
+            continue;
+        const std::optional<Eigen::Isometry3d> reference = map_.keyframe_pose(f.reference);
+        if (!reference)
+            continue;
+        const int needed = std::max(min_inliers, static_cast<int>(sightings.size() / 2));
+        if (const auto pose =
+                refine_frame_pose(ctx_, map_, sightings, f.camera_from_reference * *reference, needed)) {
+            f.camera_from_reference = *pose * reference->inverse();
+            f.refined = true;
+        }
     }
 }
 
@@ -144,7 +167,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     index_features(frame, ctx_.width, ctx_.height);
     const auto extracted = std::chrono::steady_clock::now();
     std::unique_lock tracking(tracking_mutex_);
-    const TrackResult r = tracker_.track(std::move(frame));
+    TrackResult r = tracker_.track(std::move(frame));
     FrameRecord rec;
     rec.index = next_index_ - 1;
     rec.stamp = stamp;
@@ -153,6 +176,8 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.camera_from_reference = r.camera_from_reference;
     rec.inliers = r.inliers;
     rec.note = r.note;
+    rec.keyframe = r.keyframe;
+    rec.sightings = std::move(r.sightings);
     if (r.state == TrackingState::ok) {
         auto lock = map_.lock();
         if (const data::Keyframe* ref = map_.keyframe(r.reference)) {
@@ -180,6 +205,11 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     pending_.clear();
     slack_.finished(std::chrono::steady_clock::now());
     return frames_.back();
+}
+
+std::size_t Recorder::refined_frames() const {
+    return static_cast<std::size_t>(
+        std::count_if(frames_.begin(), frames_.end(), [](const FrameRecord& f) { return f.refined; }));
 }
 
 std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory() const {

@@ -20,6 +20,7 @@
 #include "core/data/map.hpp"
 #include "core/feature/orb_extractor.hpp"
 #include "core/slam/final_adjustment.hpp"
+#include "core/slam/frame_refinement.hpp"
 #include "core/slam/frame_slack.hpp"
 #include "core/slam/local_mapper.hpp"
 #include "core/slam/loop_closer.hpp"
@@ -71,6 +72,9 @@ struct RecorderOptions {
     // at 0.05, 11 of 12 at 0.1).
     // KITTI 07 still keeps 1 (the floor is measured under one solution only).
     double final_candidate_aligned_sigma = 0.05;
+    // When the recording ends, each tracked frame's pose is solved again against the final map
+    // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
+    bool refine_frame_poses = true;
 };
 
 struct FrameRecord {
@@ -87,6 +91,10 @@ struct FrameRecord {
     bool backfilled = false;
     double extract_ms = 0;  // feature extraction
     double track_ms = 0;    // extraction + tracking (mapping excluded)
+    bool keyframe = false;  // the frame became a keyframe (its pose is the keyframe's)
+    bool refined = false;   // its pose was solved again against the final map (finish())
+    // Kept for the refinement until finish(), then dropped.
+    std::vector<PointSighting> sightings;
 };
 
 class Recorder {
@@ -105,6 +113,8 @@ class Recorder {
     data::Map& map() { return map_; }
     const std::vector<FrameRecord>& frames() const { return frames_; }
     const LocalMapperStats& mapping_stats() const { return mapper_.stats(); }
+    // Frames whose pose was solved again against the final map (valid after finish()).
+    std::size_t refined_frames() const;
     int loops() const { return loops_.load(); }
     // What the final adjustment chose (valid after finish()).
     const FinalAdjustment& final_adjustment() const { return final_adjustment_; }
@@ -119,6 +129,7 @@ class Recorder {
     void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
     std::size_t queued() const;
     bool accepts_keyframe() const;  // whether mapping can take a keyframe now
+    void refine_frame_poses();      // finish(), with the map lock held
 
     SlamContext ctx_;
     RecorderOptions options_;

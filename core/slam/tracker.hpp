@@ -10,6 +10,7 @@
 
 #include "core/data/map.hpp"
 #include "core/slam/frame.hpp"
+#include "core/slam/frame_refinement.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -23,7 +24,8 @@ struct TrackResult {
     bool keyframe = false;  // the frame became a keyframe
     data::KeyframeId reference = data::kNone;
     Eigen::Isometry3d camera_from_reference = Eigen::Isometry3d::Identity();  // valid when ok
-    std::string note;  // why initializing/lost, for people
+    std::string note;                      // why initializing/lost, for people
+    std::vector<PointSighting> sightings;  // the points the pose rests on (when ok)
     // Frames seen while initializing (the first keyframe's own frame included), localized once the
     // first map exists (record mode only).
     struct Backfilled {

@@ -335,6 +335,33 @@ TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
     EXPECT_EQ(with.tracked, without.tracked);
 }
 
+// When the recording ends, each frame's pose is solved again against the final map
+// (slam/frame_refinement.hpp) instead of riding on its reference keyframe as tracked. Sequential,
+// over all five routes and seeds 1-6 (2026-12-22) the ATE fell on every run, mean 0.075 -> 0.068 %
+// (zigzag seed 6 0.121 -> 0.076 %); U seed 3, here, 0.137 -> 0.120 %. The map itself is not touched.
+TEST(SlamRecord, FramesAreSolvedAgainstTheFinalMap) {
+    const sim::SceneSpec spec = test::route_scene("U");
+    std::unique_ptr<slam::Recorder> refined, as_tracked;
+    const RecordRun with = record_spec(spec, {.sequential = true}, &refined);
+    const RecordRun without =
+        record_spec(spec, {.sequential = true, .refine_frame_poses = false}, &as_tracked);
+    std::size_t candidates = 0;
+    for (const slam::FrameRecord& f : refined->frames())
+        candidates += f.state == slam::TrackingState::ok && !f.keyframe && !f.backfilled ? 1 : 0;
+    std::cerr << "U: ATE " << 100 * with.ate_rmse / with.length_m << " % with frames solved again ("
+              << refined->refined_frames() << " of " << candidates << "), "
+              << 100 * without.ate_rmse / without.length_m << " % as tracked\n";
+    EXPECT_GT(static_cast<double>(refined->refined_frames()), 0.9 * static_cast<double>(candidates));
+    EXPECT_EQ(as_tracked->refined_frames(), 0u);
+    EXPECT_LT(with.ate_rmse, 0.95 * without.ate_rmse);
+    // The same map: the keyframes, where they are.
+    const auto a = refined->keyframe_trajectory(), b = as_tracked->keyframe_trajectory();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        EXPECT_TRUE(a[i].second.isApprox(b[i].second, 1e-12)) << "keyframe " << i;
+    EXPECT_EQ(with.tracked, without.tracked);
+}
+
 TEST(SlamRecord, Kitti07First160) {
     const auto dir = test::shared_path("data/kitti07_first160");
     if (dir.empty())

@@ -66,7 +66,9 @@ struct RunResult {
     slam::AlignedErrorStats aligned_errors;  // against the map (core/slam/aligned_error_model.hpp)
     // The weight the final adjustment kept, and the floor under each (slam/final_adjustment.hpp).
     slam::FinalAdjustment final_adjustment;
-    double true_scale = 0;  // metres per map unit, from the alignment with the truth
+    slam::LocalMapperStats mapping;  // how often the local adjustment was cut short or skipped
+    std::size_t refined_frames = 0;  // poses solved again against the final map
+    double true_scale = 0;           // metres per map unit, from the alignment with the truth
     // The median of the scales of 3 s stretches, each aligned alone: where the map bends, the
     // whole route's alignment shrinks the scale below every stretch's (square seed 5: by 1.5 %).
     double true_local_scale = 0;
@@ -217,6 +219,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     r.loops = recorder.loops();
     r.aligned_errors = slam::measure_aligned_errors(recorder.context(), recorder.map());
     r.final_adjustment = recorder.final_adjustment();
+    r.mapping = recorder.mapping_stats();
+    r.refined_frames = recorder.refined_frames();
     r.length_m = simulation.recorded_path().length();
     std::optional<Sim3> map_to_world;
     if (estimate.size() >= 3) {
@@ -259,11 +263,14 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"tracked", r.tracked},
         {"first_ok", r.first_ok},
         {"keyframes", r.keyframes},
+        {"refined_frames", r.refined_frames},
         {"loops", r.loops},
         {"final_aligned_sigma", r.final_adjustment.aligned_sigma},
         {"final_floor_spread_percent",
          {{"default", percent_or_null(r.final_adjustment.spread_default)},
           {"candidate", percent_or_null(r.final_adjustment.spread_candidate)}}},
+        {"local_adjustments",
+         {{"cut_short", r.mapping.bundles_interrupted}, {"skipped", r.mapping.bundles_skipped}}},
         {"length_m", r.length_m},
         {"ate_mm", 1000 * r.ate_m},
         {"ate_percent", r.ate_m < 0 ? -1.0 : 100 * r.ate_m / r.length_m},

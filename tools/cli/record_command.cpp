@@ -132,7 +132,8 @@ void run(const RecordArgs& a) {
               << " ms, fuse " << m.fuse_ms << " ms, bundle adjustment " << m.bundle_ms << " ms, culling "
               << m.cull_ms << " ms in total; " << m.points_created << " points created, " << m.points_culled
               << " culled, " << m.keyframes_culled << " keyframes culled; local adjustments skipped "
-              << m.bundles_skipped << ", cut short " << m.bundles_interrupted << "\n";
+              << m.bundles_skipped << ", cut short " << m.bundles_interrupted << "; frame poses solved again "
+              << "against the final map " << recorder.refined_frames() << "\n";
     // How alike real tracks' aligned errors run (see core/slam/aligned_error_model.hpp).
     const slam::AlignedErrorStats aligned = slam::measure_aligned_errors(recorder.context(), recorder.map());
     std::cerr << "record: aligned observations against the map: RMS " << aligned.rms

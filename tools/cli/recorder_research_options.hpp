@@ -10,6 +10,7 @@ namespace blindnav::cli {
 
 struct RecorderResearchArgs {
     bool no_align = false;
+    bool no_frame_refinement = false;
     double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
     double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
     double final_candidate_sigma = slam::RecorderOptions{}.final_candidate_aligned_sigma;
@@ -17,6 +18,7 @@ struct RecorderResearchArgs {
     // `options` with the knobs set.
     slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
         options.align_observations = !no_align;
+        options.refine_frame_poses = !no_frame_refinement;
         options.aligned_observation_sigma = aligned_sigma;
         options.shared_view_deg = shared_view_deg;
         options.final_candidate_aligned_sigma = final_candidate_sigma;
@@ -28,6 +30,9 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
     cmd->add_flag("--no-align", a.no_align,
                   "research: keep keyframe observations where the detector put them (to measure what "
                   "aligning them to earlier views gives)");
+    cmd->add_flag("--no-frame-refinement", a.no_frame_refinement,
+                  "research: give each frame's pose as tracked, through its reference keyframe, instead of "
+                  "solving it again against the final map (see slam/frame_refinement.hpp)");
     cmd->add_option("--aligned-sigma", a.aligned_sigma,
                     "research: pixel sigma of aligned observations in adjustments, relative to detected ones "
                     "(default 1; see slam::RecorderOptions::aligned_observation_sigma)")

@@ -1,0 +1,156 @@
+// The end-of-recording frame refinement (slam/frame_refinement.hpp) and the provisional points that
+// tracking leaves out (LocalMapper::process). The expected poses are the fixture's exact geometry:
+// sightings are the exact projections of its points from a pose set here.
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/slam/frame_refinement.hpp"
+#include "core/slam/map_tracking.hpp"
+#include "tests/support/map_fixture.hpp"
+#include "tests/support/slam_context_fixture.hpp"
+
+namespace blindnav::slam {
+namespace {
+
+// A pose between the fixture's keyframes 2 and 3 (they are 0.3 m apart along +z).
+Eigen::Isometry3d between_keyframes() {
+    Eigen::Isometry3d camera_to_world = Eigen::Isometry3d::Identity();
+    camera_to_world.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    camera_to_world.translation() = Eigen::Vector3d(0.025, 0.01, 0.75);
+    return camera_to_world.inverse();
+}
+
+// Every map point in front of `world_to_camera` and inside the image, seen exactly.
+std::vector<PointSighting> exact_sightings(const SlamContext& ctx, const data::Map& map,
+                                           const Eigen::Isometry3d& world_to_camera) {
+    std::vector<PointSighting> out;
+    for (data::KeyframeId kf : map.keyframes_in_order()) {
+        for (data::PointId id : map.keyframe(kf)->points()) {
+            const data::MapPoint* p = map.point(id);
+            if (p == nullptr)
+                continue;
+            if (const auto px = pixel_in_image(ctx, world_to_camera, p->position())) {
+                bool known = false;
+                for (const PointSighting& s : out)
+                    known = known || s.point == id;
+                if (!known)
+                    out.push_back({id, static_cast<float>(px->x()), static_cast<float>(px->y()), 0});
+            }
+        }
+    }
+    return out;
+}
+
+double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return (a.inverse().translation() - b.inverse().translation()).norm();
+}
+
+double angle_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle();
+}
+
+TEST(FrameRefinement, SolvesThePoseAgainstThePointsWhereTheyAreNow) {
+    data::Map map;
+    test::build_fixture_map(map, 8, 600);
+    const SlamContext ctx = test::fixture_slam_context();
+    const Eigen::Isometry3d truth = between_keyframes();
+    const std::vector<PointSighting> sightings = exact_sightings(ctx, map, truth);
+    ASSERT_GT(sightings.size(), 100u);
+
+    // Started 6 cm and 3 degrees off, as a stale relative pose would put it.
+    Eigen::Isometry3d start = truth;
+    start.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d(1, 2, 0).normalized()) * start.linear();
+    start.translation() += Eigen::Vector3d(0.04, -0.02, 0.04);
+    const auto refined = refine_frame_pose(ctx, map, sightings, start, 30);
+    ASSERT_TRUE(refined);
+    EXPECT_LT(position_error(*refined, truth), 1e-4);
+    EXPECT_LT(angle_error(*refined, truth), 1e-5);
+    EXPECT_NEAR(refined->linear().determinant(), 1.0, 1e-9);  // still a rotation
+
+    // The map moves (a correction after the frame was tracked): the pose follows its points.
+    Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+    moved.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    moved.translation() = Eigen::Vector3d(0.3, 0, -0.2);
+    for (const PointSighting& s : sightings) {
+        data::MapPoint* p = map.point(s.point);
+        p->set_position(moved * p->position());
+    }
+    const auto followed = refine_frame_pose(ctx, map, sightings, truth, 30);
+    ASSERT_TRUE(followed);
+    const Eigen::Isometry3d expected = truth * moved.inverse();
+    EXPECT_LT(position_error(*followed, expected), 1e-4);
+    EXPECT_LT(angle_error(*followed, expected), 1e-5);
+}
+
+TEST(FrameRefinement, KeepsNothingWhenTooFewOfItsPointsAreLeft) {
+    data::Map map;
+    test::build_fixture_map(map, 8, 600);
+    const SlamContext ctx = test::fixture_slam_context();
+    const Eigen::Isometry3d truth = between_keyframes();
+    const std::vector<PointSighting> sightings = exact_sightings(ctx, map, truth);
+    ASSERT_GT(sightings.size(), 100u);
+    // All but 20 of its points culled: below the 30 asked for.
+    for (std::size_t i = 20; i < sightings.size(); ++i)
+        map.erase_point(sightings[i].point);
+    EXPECT_FALSE(refine_frame_pose(ctx, map, sightings, truth, 30));
+    EXPECT_TRUE(refine_frame_pose(ctx, map, sightings, truth, 15));
+}
+
+// A frame seen from keyframe 3's own place with its features: tracking the local map from a few
+// seed matches finds many of the others, but never a provisional point. Run twice on the same
+// map, without and with every other point marked.
+struct LocalMapRun {
+    std::set<data::PointId> matched, marked;
+    int inliers = 0;
+};
+
+LocalMapRun track_with_marks(bool mark) {
+    const SlamContext ctx = test::fixture_slam_context();
+    data::Map map;
+    test::build_fixture_map(map, 8, 600);
+    const data::Keyframe& kf = *map.keyframe(map.keyframes_in_order()[3]);
+    Frame frame;
+    frame.features = kf.features();
+    frame.world_to_camera = kf.world_to_camera();
+    index_features(frame, ctx.width, ctx.height);
+    frame.reset_matches();
+    LocalMapRun run;
+    std::size_t linked = 0;
+    for (std::size_t i = 0; i < kf.points().size(); ++i) {
+        if (kf.point(i) == data::kNone)
+            continue;
+        ++linked;
+        if (linked % 5 == 0) {
+            frame.points[i] = kf.point(i);  // the seeds
+        } else if (linked % 2 == 0) {
+            run.marked.insert(kf.point(i));
+            map.point(kf.point(i))->set_provisional(mark);
+        }
+    }
+    run.inliers = track_local_map(ctx, map, frame).inliers;
+    for (data::PointId id : frame.points) {
+        if (id != data::kNone)
+            run.matched.insert(id);
+    }
+    return run;
+}
+
+TEST(TrackLocalMap, LeavesProvisionalPointsOut) {
+    const LocalMapRun plain = track_with_marks(false), marked = track_with_marks(true);
+    ASSERT_EQ(plain.marked, marked.marked);  // the same points (the fixture is deterministic)
+    std::size_t found_unmarked = 0, found_marked = 0, kept = 0;
+    for (data::PointId id : plain.matched)
+        (plain.marked.count(id) ? found_marked : found_unmarked)++;
+    ASSERT_GT(found_marked, 50u);  // unmarked, tracking finds them
+    for (data::PointId id : marked.matched) {
+        EXPECT_EQ(marked.marked.count(id), 0u) << "provisional point " << id << " tracked";
+        kept += plain.matched.count(id);
+    }
+    // The other points are found as before.
+    EXPECT_GT(static_cast<double>(kept), 0.95 * static_cast<double>(found_unmarked));
+    EXPECT_GE(marked.inliers, 30);
+}
+
+}  // namespace
+}  // namespace blindnav::slam
