@@ -177,7 +177,8 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.inliers = r.inliers;
     rec.note = r.note;
     rec.keyframe = r.keyframe;
-    rec.sightings = std::move(r.sightings);
+    if (!r.keyframe && options_.refine_frame_poses)
+        rec.sightings = std::move(r.sightings);  // 12 MB for an 800-frame route, until finish()
     if (r.state == TrackingState::ok) {
         auto lock = map_.lock();
         if (const data::Keyframe* ref = map_.keyframe(r.reference)) {
