@@ -9,7 +9,6 @@
 // keyframe was within 3 cm. Each frame therefore keeps the points its pose rested on, and when the
 // recording ends its pose is solved again, alone, against those points' final positions.
 
-#include <cstdint>
 #include <optional>
 #include <vector>
 

@@ -134,7 +134,7 @@ void Recorder::refine_frame_poses() {
     for (FrameRecord& f : frames_) {
         std::vector<PointSighting> sightings;
         sightings.swap(f.sightings);  // dropped either way
-        if (!options_.refine_frame_poses || f.state != TrackingState::ok || f.keyframe || sightings.empty())
+        if (sightings.empty())        // not tracked, a keyframe's own, or refinement off (process())
             continue;
         const std::optional<Eigen::Isometry3d> reference = map_.keyframe_pose(f.reference);
         if (!reference)
@@ -178,7 +178,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.note = r.note;
     rec.keyframe = r.keyframe;
     if (!r.keyframe && options_.refine_frame_poses)
-        rec.sightings = std::move(r.sightings);  // 12 MB for an 800-frame route, until finish()
+        rec.sightings = std::move(r.sightings);  // 24 bytes per matched point, until finish()
     if (r.state == TrackingState::ok) {
         auto lock = map_.lock();
         if (const data::Keyframe* ref = map_.keyframe(r.reference)) {

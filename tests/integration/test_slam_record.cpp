@@ -337,7 +337,7 @@ TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
 
 // When the recording ends, each frame's pose is solved again against the final map
 // (slam/frame_refinement.hpp) instead of riding on its reference keyframe as tracked. Sequential,
-// over all five routes and seeds 1-6 (2026-12-22) the ATE fell on every run, mean 0.075 -> 0.068 %
+// over all five routes and seeds 1-6 (2026-12-22) no run got worse, mean 0.075 -> 0.068 %
 // (zigzag seed 6 0.121 -> 0.076 %); U seed 3, here, 0.137 -> 0.120 %. The map itself is not touched.
 TEST(SlamRecord, FramesAreSolvedAgainstTheFinalMap) {
     const sim::SceneSpec spec = test::route_scene("U");

@@ -1,6 +1,8 @@
 // The end-of-recording frame refinement (slam/frame_refinement.hpp). The expected poses are the
 // fixture's exact geometry: sightings are the exact projections of its points from a pose set here.
 
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "core/slam/frame_refinement.hpp"
@@ -23,22 +25,31 @@ Eigen::Isometry3d between_keyframes() {
 std::vector<PointSighting> exact_sightings(const SlamContext& ctx, const data::Map& map,
                                            const Eigen::Isometry3d& world_to_camera) {
     std::vector<PointSighting> out;
+    std::set<data::PointId> seen;
     for (data::KeyframeId kf : map.keyframes_in_order()) {
         for (data::PointId id : map.keyframe(kf)->points()) {
             const data::MapPoint* p = map.point(id);
-            if (p == nullptr)
+            if (p == nullptr || !seen.insert(id).second)
                 continue;
-            if (const auto px = pixel_in_image(ctx, world_to_camera, p->position())) {
-                bool known = false;
-                for (const PointSighting& s : out)
-                    known = known || s.point == id;
-                if (!known)
-                    out.push_back({id, static_cast<float>(px->x()), static_cast<float>(px->y()), 0});
-            }
+            if (const auto px = pixel_in_image(ctx, world_to_camera, p->position()))
+                out.push_back({id, static_cast<float>(px->x()), static_cast<float>(px->y()), 0});
         }
     }
     return out;
 }
+
+// The fixture map and a frame between its keyframes 2 and 3 that sees its points exactly.
+struct SeenFrame {
+    data::Map map;
+    SlamContext ctx = test::fixture_slam_context();
+    Eigen::Isometry3d truth = between_keyframes();
+    std::vector<PointSighting> sightings;
+
+    SeenFrame() {
+        test::build_fixture_map(map, 8, 600);
+        sightings = exact_sightings(ctx, map, truth);
+    }
+};
 
 double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
     return (a.inverse().translation() - b.inverse().translation()).norm();
@@ -49,11 +60,8 @@ double angle_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 }
 
 TEST(FrameRefinement, SolvesThePoseAgainstThePointsWhereTheyAreNow) {
-    data::Map map;
-    test::build_fixture_map(map, 8, 600);
-    const SlamContext ctx = test::fixture_slam_context();
-    const Eigen::Isometry3d truth = between_keyframes();
-    const std::vector<PointSighting> sightings = exact_sightings(ctx, map, truth);
+    SeenFrame f;
+    auto& [map, ctx, truth, sightings] = f;
     ASSERT_GT(sightings.size(), 100u);
 
     // Started 6 cm and 3 degrees off, as a stale relative pose would put it.
@@ -82,11 +90,8 @@ TEST(FrameRefinement, SolvesThePoseAgainstThePointsWhereTheyAreNow) {
 }
 
 TEST(FrameRefinement, KeepsNothingWhenTooFewOfItsPointsAreLeft) {
-    data::Map map;
-    test::build_fixture_map(map, 8, 600);
-    const SlamContext ctx = test::fixture_slam_context();
-    const Eigen::Isometry3d truth = between_keyframes();
-    const std::vector<PointSighting> sightings = exact_sightings(ctx, map, truth);
+    SeenFrame f;
+    auto& [map, ctx, truth, sightings] = f;
     ASSERT_GT(sightings.size(), 100u);
     // All but 20 of its points culled: below the 30 asked for.
     for (std::size_t i = 20; i < sightings.size(); ++i)
