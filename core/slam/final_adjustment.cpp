@@ -1,5 +1,6 @@
 #include "core/slam/final_adjustment.hpp"
 
+#include <chrono>
 #include <vector>
 
 #include "core/guidance/floor_fit.hpp"
@@ -39,32 +40,45 @@ std::optional<double> spread_of_solution(data::Map& map, const PreparedBundle& b
     return spread;
 }
 
+// Leaves what applying a solved bundle needs: its solution and its outlier observations (the
+// inliers' observations are most of its memory).
+void keep_only_outliers(PreparedBundle& bundle) {
+    std::vector<optimize::BaObservation>& observations = bundle.problem.observations;
+    std::erase_if(observations, [](const optimize::BaObservation& o) { return !o.outlier; });
+    observations.shrink_to_fit();
+}
+
 }  // namespace
 
-FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations,
-                                        double candidate_sigma) {
+FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map,
+                                        const FinalAdjustmentOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
+    const optimize::BaOptions solve{.iterations = options.iterations, .threads = options.threads};
     std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map);
-    if (!prepared || !solve_bundle(context, *prepared, {.iterations = iterations}))
+    if (!prepared || !solve_bundle(context, *prepared, solve))
         return result;
     PreparedBundle chosen = std::move(*prepared);
-    if (candidate_sigma > 0 && candidate_sigma != context.aligned_sigma) {
+    prepared.reset();
+    if (options.candidate_sigma > 0 && options.candidate_sigma != context.aligned_sigma) {
+        keep_only_outliers(chosen);
         SlamContext other_context = context;
-        other_context.aligned_sigma = candidate_sigma;
+        other_context.aligned_sigma = options.candidate_sigma;
         std::optional<PreparedBundle> other = prepare_global_bundle(other_context, map);
-        if (other && solve_bundle(other_context, *other, {.iterations = iterations})) {
+        if (other && solve_bundle(other_context, *other, solve)) {
             result.spread_default = spread_of_solution(map, chosen);
             result.spread_candidate = spread_of_solution(map, *other);
             if (result.spread_default && result.spread_candidate &&
                 *result.spread_candidate < *result.spread_default) {
                 chosen = std::move(*other);
-                result.aligned_sigma = candidate_sigma;
+                result.aligned_sigma = options.candidate_sigma;
             }
         }
     }
     // The outlier test that apply_bundle uses was made in the solve, under the chosen weights.
     apply_global_bundle(context, map, chosen);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
 }
 

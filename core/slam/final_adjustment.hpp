@@ -26,12 +26,23 @@ struct FinalAdjustment {
     // Floor height spread (share of the height) under each solution; nullopt where the floor could
     // not be measured, or where no choice was made. Then the map keeps context.aligned_sigma.
     std::optional<double> spread_default, spread_candidate;
+    double seconds = 0;  // wall time, both solves and the choice
+};
+
+struct FinalAdjustmentOptions {
+    int iterations = 20;
+    // Aligned observations' sigma of the second solve; 0 (or context.aligned_sigma) solves once.
+    double candidate_sigma = 0;
+    int threads = 1;  // optimize::BaOptions::threads
 };
 
 // Adjusts every keyframe and point (the first keyframe fixed), once with context.aligned_sigma and,
-// when `candidate_sigma` > 0 and differs, once with it; applies the solution whose floor stays
-// more level, or the default one when the floor cannot judge both. Returns what was chosen.
-FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations,
-                                        double candidate_sigma);
+// when asked, once with the candidate sigma; applies the solution whose floor stays more level, or
+// the default one when the floor cannot judge both. Returns what was chosen. The two solves run
+// one after the other, and only the first one's solution and outliers are kept during the second:
+// at the end of an 800-frame recording each one's observations are some 8 MB, and the peak of
+// the recording's memory is this adjustment.
+FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map,
+                                        const FinalAdjustmentOptions& options);
 
 }  // namespace blindnav::slam

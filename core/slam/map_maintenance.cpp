@@ -49,6 +49,12 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             out.points.push_back(p);
         }
     }
+    // Reserved exactly: growth by doubling would leave up to half of the largest array here (a
+    // global adjustment's, some 150,000 observations) unused while the solve runs.
+    std::size_t observation_count = 0;
+    for (data::PointId p : out.points)
+        observation_count += map.point(p)->observations().size();
+    ba.observations.reserve(observation_count);
     const bool sharing = ctx.shared_view_deg > 0;
     const double shared_cos = std::cos(ctx.shared_view_deg * M_PI / 180);
     std::vector<Eigen::Vector3d> directions;  // of the point from each keyframe that sees it

@@ -120,9 +120,17 @@ void Recorder::finish() {
     {
         auto lock = map_.lock();
         mapper_.release_views();
-        if (options_.final_global_bundle_adjustment)
+        if (options_.final_global_bundle_adjustment) {
+            // Tracking has ended, so a threaded recording gives the solves every core; a sequential
+            // one keeps one thread, whose sums come out the same on every run.
+            const int threads =
+                options_.sequential ? 1 : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
             final_adjustment_ =
-                final_bundle_adjustment(ctx_, map_, 20, options_.final_candidate_aligned_sigma);
+                final_bundle_adjustment(ctx_, map_,
+                                        {.iterations = 20,
+                                         .candidate_sigma = options_.final_candidate_aligned_sigma,
+                                         .threads = threads});
+        }
         refine_frame_poses();
     }
 }
