@@ -23,20 +23,17 @@ def log(*a):
     print("bench_daemon:", *a, file=sys.stderr, flush=True)
 
 
-scene = os.path.join(work, "long.json")
-walk = os.path.join(work, "long")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from long_route import ensure_long_route, frame_count  # noqa: E402
+
+walk = ensure_long_route(build, log)
 store = os.path.join(work, "maps")
 if not os.path.exists(os.path.join(store, "route-1.map")):
-    with open(scene, "w") as f:
-        json.dump({"name": "long", "route": [[0, 0], [0, 12], [9, 12], [9, 24]], "seed": 5,
-                   "walker": {"record_speed": 1.2, "navigate_speed": 1.2}}, f)
-    log("rendering the route")
-    subprocess.run([exe, "sim", "--scene", scene, "--out", walk], check=True, stdout=subprocess.DEVNULL)
     os.makedirs(store, exist_ok=True)
     log("recording its map")
     subprocess.run([exe, "record", "--camera", walk + "/record/camera.yaml", "--images", walk + "/record",
                     "--map-out", store + "/route-1.map", "--sequential"], check=True, stdout=subprocess.DEVNULL)
-frames_recorded = len(open(walk + "/record/rgb.txt").read().split("\n")) - 1
+frames_recorded = frame_count(walk)
 
 models = os.environ.get("BLINDNAV_MODELS", os.path.join(root, "..", "shared", "models"))
 detector = "model: none"

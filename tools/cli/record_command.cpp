@@ -61,6 +61,7 @@ void run(const RecordArgs& a) {
     std::string last_note;
     int loops_said = 0;
     std::optional<double> first_t;
+    double most_late_ms = 0;  // --real-time: the latest a frame was taken after its time
     while (auto img = seq->next()) {
         if (img->grey.cols != settings.camera.width() || img->grey.rows != settings.camera.height()) {
             throw Error(img->origin + ": image is " + std::to_string(img->grey.cols) + "x" +
@@ -73,9 +74,13 @@ void run(const RecordArgs& a) {
             // A frame late already is not waited for (the device would drop it; here it is only late).
             if (!first_t)
                 first_t = img->t;
-            std::this_thread::sleep_until(start +
-                                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                              std::chrono::duration<double>(img->t - *first_t)));
+            const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double>(img->t - *first_t));
+            std::this_thread::sleep_until(due);
+            // How far behind the camera tracking ran: a device's capture ring holds a few frames.
+            most_late_ms = std::max(
+                most_late_ms,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - due).count());
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
@@ -93,7 +98,16 @@ void run(const RecordArgs& a) {
         }
         progress.update(frames, std::max(frames, seq->size()));
     }
+    // Seconds without a progress line otherwise: the adjustment of the whole map.
+    std::cerr << "record: all frames tracked; adjusting the whole map\n";
+    const auto walked = std::chrono::steady_clock::now();
     recorder.finish();
+    if (a.real_time)
+        std::cerr << "record: at the camera's pace, frames were taken at most " << most_late_ms
+                  << " ms after their time\n";
+    std::cerr << "record: map adjusted and frames solved again in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - walked).count()
+              << " s (the adjustment " << recorder.final_adjustment().seconds << " s)\n";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!a.traj_out.empty())
         io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
