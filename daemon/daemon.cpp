@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <sstream>
+#include <string_view>
 
 #include "core/common/error.hpp"
 #include "core/detect/detector.hpp"
@@ -350,6 +351,10 @@ void Daemon::end_session() {
         return;
     log_ << "daemon: ending " << session_->mode() << " after " << session_->frames() << " frames"
          << std::endl;
+    // Finishing a recording adjusts the whole map: seconds (about 6 for an 800-frame route) in
+    // which the helper would otherwise hear nothing.
+    if (std::string_view(session_->mode()) == "record")
+        announce(say("map", "Saving the map.", kInfoPriority, "mode", "short"));
     std::optional<Announcement> a = session_->finish();
     session_.reset();
     if (a)

@@ -3,6 +3,7 @@
 // test checks the announcements, the map it saved, the audio it played (an ALSA PCM of type file),
 // the vibrations (in-process GPIO lines), USB map import, restart with the saved state, and a bad
 // configuration.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -200,6 +201,12 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
         const auto after_record = announced(read_events(events_path));
         EXPECT_TRUE(any_contains(after_record, "Recording route 1"));
         EXPECT_TRUE(any_contains(after_record, "route 1 saved"));
+        // Said at once when the recording stops, before the map's adjustment and saving.
+        const auto saving = std::find(after_record.begin(), after_record.end(), "Saving the map.");
+        const auto saved = std::find_if(after_record.begin(), after_record.end(), [](const std::string& s) {
+            return s.find("route 1 saved") != std::string::npos;
+        });
+        EXPECT_LT(saving - after_record.begin(), saved - after_record.begin());
         const auto map = mapfile::load(dir_->file("store/route-1.map"));  // a valid map file
         EXPECT_GT(map.map->keyframe_count(), 10u);
 
