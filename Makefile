@@ -9,7 +9,7 @@ DEBIAN_PACKAGES := build-essential cmake pkg-config clang-14 libclang-rt-14-dev 
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev \
   libopencv-features2d-dev libopencv-calib3d-dev libopencv-dnn-dev \
   libeigen3-dev libceres-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev \
-  zlib1g-dev libssl-dev libabsl-dev libgtest-dev libgmock-dev libbenchmark-dev \
+  libpng-dev libjpeg62-turbo-dev zlib1g-dev libssl-dev libabsl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libasound2-dev libgpiod-dev libhidapi-dev libsystemd-dev libespeak-ng-dev espeak-ng-data
 
 .PHONY: all build deps test demo bench asan tsan format clean

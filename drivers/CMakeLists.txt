@@ -7,7 +7,7 @@ pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
 
 add_library(blindnav_camera_drivers camera/pixel_format.cpp camera/v4l2_camera.cpp camera/replay_source.cpp
   camera/reconnecting_camera.cpp)
-target_link_libraries(blindnav_camera_drivers PUBLIC blindnav_io opencv_core PRIVATE opencv_imgcodecs opencv_imgproc)
+target_link_libraries(blindnav_camera_drivers PUBLIC blindnav_io opencv_core PRIVATE opencv_imgproc)
 
 add_library(blindnav_audio_drivers audio/earcons.cpp audio/speech.cpp audio/alsa_output.cpp audio/audio_player.cpp)
 target_link_libraries(blindnav_audio_drivers PUBLIC blindnav_common Threads::Threads PRIVATE PkgConfig::ALSA PkgConfig::ESPEAK)

@@ -5,11 +5,11 @@
 #include <cstdio>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 #include "core/geometry/point_spread.hpp"
+#include "core/io/image_file.hpp"
 
 namespace blindnav::eval {
 
@@ -69,14 +69,10 @@ void plot_top_view(const std::vector<PlotSeries>& series, const std::string& tit
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(img, title, {kMargin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
                 cv::LINE_AA);
-    bool ok = false;
     try {
-        ok = cv::imwrite(png_path, img);
-    } catch (const cv::Exception&) {
-        ok = false;
-    }
-    if (!ok) {
-        throw Error(png_path + ": cannot write the plot");
+        io::write_image(png_path, img);
+    } catch (const Error& e) {
+        throw Error(std::string("cannot write the plot: ") + e.what());
     }
 }
 

@@ -8,11 +8,11 @@
 #include <utility>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/common/error.hpp"
+#include "core/io/image_file.hpp"
+#include "core/io/opencv_media.hpp"
 #include "core/io/text_lines.hpp"
 
 namespace fs = std::filesystem;
@@ -59,10 +59,7 @@ class ListedSequence final : public ImageSequence {
             return std::nullopt;
         }
         const ListedImage& item = images_[cursor_++];
-        // Any depth and channel count, EXIF orientation applied (IMREAD_UNCHANGED would skip it).
-        cv::Mat image = cv::imread(item.file.string(), cv::IMREAD_ANYCOLOR | cv::IMREAD_ANYDEPTH);
-        if (image.empty())
-            throw Error(item.file.string() + ": missing or unreadable image");
+        const cv::Mat image = read_image(item.file.string());  // any depth, colour or grey, upright
         SequenceImage out{item.t, {}, {}, item.file.string()};
         to_grey_and_colour(image, colour_, &out);
         return out;
@@ -79,23 +76,24 @@ class ListedSequence final : public ImageSequence {
 class VideoSequence final : public ImageSequence {
   public:
     VideoSequence(const std::string& path, double fps) : path_(path) {
-        if (!capture_.open(path)) {
+        capture_ = opencv_media().open_video(path);
+        if (!capture_) {
             throw Error(path + ": cannot open as a video file");
         }
-        const double container_fps = capture_.get(cv::CAP_PROP_FPS);
+        const double container_fps = capture_->fps();
         fps_ = fps > 0 ? fps : (container_fps > 0 && std::isfinite(container_fps) ? container_fps : 0);
-        const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+        const double count = capture_->frame_count();
         count_ = count > 0 && std::isfinite(count) ? static_cast<std::size_t>(count) : 0;
     }
 
     std::optional<SequenceImage> next() override {
         cv::Mat frame;
-        if (!capture_.read(frame) || frame.empty()) {
+        if (!capture_->read(frame)) {
             return std::nullopt;
         }
         // Container stamps when the backend gives them (they stay 0 on some backends, then the
         // frame index and fps are used).
-        const double msec = capture_.get(cv::CAP_PROP_POS_MSEC);
+        const double msec = capture_->position_ms();
         double t = 0;
         if (index_ > 0 && msec > 0 && std::isfinite(msec)) {
             t = msec * 1e-3;
@@ -117,7 +115,7 @@ class VideoSequence final : public ImageSequence {
 
   private:
     std::string path_;
-    cv::VideoCapture capture_;
+    std::unique_ptr<VideoReader> capture_;
     double fps_ = 0;
     std::size_t count_ = 0;
     std::size_t index_ = 0;

@@ -5,4 +5,4 @@ add_library(blindnav_sim
   walker.cpp camera_effects.cpp simulation.cpp sequence_writer.cpp)
 target_link_libraries(blindnav_sim
   PUBLIC blindnav_camera blindnav_geometry blindnav_common Threads::Threads Eigen3::Eigen opencv_core
-  PRIVATE blindnav_io opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE blindnav_io opencv_imgproc nlohmann_json::nlohmann_json yaml-cpp)

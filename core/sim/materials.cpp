@@ -4,10 +4,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/io/image_file.hpp"
 
 namespace blindnav::sim {
 namespace {
@@ -313,9 +313,16 @@ PhotoLibrary load_photos(const std::string& dir) {
     }
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
-        cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
-        if (img.empty())
-            continue;
+        cv::Mat img;
+        try {
+            img = io::read_image(f.string());
+        } catch (const Error&) {
+            continue;  // an unreadable photo is left out, as before
+        }
+        if (img.depth() != CV_8U)
+            img.convertTo(img, CV_8U, 1.0 / 256);
+        if (img.channels() == 1)
+            cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
         const double s = 1024.0 / std::max(img.cols, img.rows);
         if (s < 1)
             cv::resize(img, img, cv::Size(), s, s, cv::INTER_AREA);

@@ -8,11 +8,11 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/camera/camera_settings.hpp"
 #include "core/common/error.hpp"
 #include "core/common/ring_buffer.hpp"
+#include "core/io/png_codec.hpp"
 #include "core/io/trajectory_io.hpp"
 
 namespace blindnav::sim {
@@ -137,7 +137,6 @@ class ImageWriterThread {
         cv::Mat image;
     };
     void run() {
-        const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
         for (;;) {
             auto job = queue_.pop();
             if (!job) {
@@ -146,8 +145,13 @@ class ImageWriterThread {
                 std::this_thread::sleep_for(std::chrono::microseconds(200));
                 continue;
             }
-            if (error_.empty() && !cv::imwrite(job->path, job->image, png))
-                error_ = job->path + ": cannot write image";
+            if (!error_.empty())
+                continue;
+            try {
+                io::write_png(job->path, job->image, 1);  // fast: a route is hundreds of frames
+            } catch (const Error& e) {
+                error_ = e.what();
+            }
         }
     }
     RingBuffer<Job> queue_;

@@ -1,9 +1,12 @@
 #include "drivers/camera/pixel_format.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <string>
+
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
+#include "core/io/jpeg_codec.hpp"
 
 namespace blindnav::drivers {
 namespace {
@@ -61,13 +64,14 @@ void check_uncompressed(PixelFormat format, std::size_t bytes, std::size_t w, st
     }
 }
 
-cv::Mat decode_jpeg(const std::uint8_t* data, std::size_t bytes, int width, int height, int mode) {
+cv::Mat decode_jpeg(const std::uint8_t* data, std::size_t bytes, int width, int height, io::JpegOutput mode) {
     if (bytes == 0)
         throw Error("camera buffer: empty JPEG frame");
-    const cv::Mat encoded(1, static_cast<int>(bytes), CV_8UC1, const_cast<std::uint8_t*>(data));
-    cv::Mat decoded = cv::imdecode(encoded, mode);
-    if (decoded.empty())
-        throw Error("camera buffer: a JPEG frame does not decode");
+    std::string why;
+    std::optional<cv::Mat> image = io::decode_jpeg(data, bytes, mode, &why);
+    if (!image)
+        throw Error("camera buffer: a JPEG frame does not decode (" + why + ")");
+    const cv::Mat& decoded = *image;
     if (decoded.cols != width || decoded.rows != height) {
         throw Error("camera buffer: JPEG frame is " + std::to_string(decoded.cols) + "x" +
                     std::to_string(decoded.rows) + ", expected " + std::to_string(width) + "x" +
@@ -103,7 +107,7 @@ cv::Mat to_grey(PixelFormat format, const std::uint8_t* data, std::size_t bytes,
             return grey;
         }
         case PixelFormat::mjpeg:
-            return decode_jpeg(data, bytes, width, height, cv::IMREAD_GRAYSCALE);
+            return decode_jpeg(data, bytes, width, height, io::JpegOutput::grey);
     }
     throw Error("camera buffer: unknown pixel format");
 }
@@ -124,7 +128,7 @@ cv::Mat to_bgr(PixelFormat format, const std::uint8_t* data, std::size_t bytes, 
             return bgr;
         }
         case PixelFormat::mjpeg:
-            return decode_jpeg(data, bytes, width, height, cv::IMREAD_COLOR);
+            return decode_jpeg(data, bytes, width, height, io::JpegOutput::bgr);
     }
     throw Error("camera buffer: unknown pixel format");
 }

@@ -1,5 +1,5 @@
 # Integration tests run the `blindnav` executable the way a user does.
-blindnav_test(test_cli_eval integration SOURCES test_cli_eval.cpp LIBS blindnav_io nlohmann_json::nlohmann_json)
+blindnav_test(test_cli_eval integration SOURCES test_cli_eval.cpp LIBS blindnav_io nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(test_cli_eval PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>")
 add_dependencies(test_cli_eval blindnav)
 blindnav_test(test_cli_sim integration SOURCES test_cli_sim.cpp
@@ -41,3 +41,7 @@ target_compile_definitions(test_daemon_e2e PRIVATE BLINDNAV_EXE="$<TARGET_FILE:b
 add_dependencies(test_daemon_e2e blindnav blindnavd)
 add_test(NAME systemd_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(systemd_unit PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+blindnav_test(test_linked_libraries integration SOURCES test_linked_libraries.cpp LIBS blindnav_common)
+target_compile_definitions(test_linked_libraries PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>"
+                           BLINDNAVD_EXE="$<TARGET_FILE:blindnavd>")
+add_dependencies(test_linked_libraries blindnav blindnavd)

@@ -1,6 +1,6 @@
 blindnav_test(test_ring_buffer unit SOURCES test_ring_buffer.cpp LIBS blindnav_common)
 blindnav_test(test_camera unit SOURCES test_camera_settings.cpp test_pinhole_camera.cpp LIBS blindnav_camera)
-blindnav_test(test_io unit SOURCES test_image_sequence.cpp test_trajectory_io.cpp
+blindnav_test(test_io unit SOURCES test_image_sequence.cpp test_image_file.cpp test_trajectory_io.cpp
               LIBS blindnav_io opencv_imgcodecs opencv_videoio)
 blindnav_test(test_eval unit SOURCES test_alignment.cpp test_trajectory_error.cpp LIBS blindnav_eval)
 blindnav_test(test_geometry unit SOURCES test_polyline.cpp LIBS blindnav_geometry)

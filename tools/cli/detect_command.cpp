@@ -10,11 +10,11 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/error.hpp"
 #include "core/detect/detector.hpp"
+#include "core/io/image_file.hpp"
 #include "core/io/image_sequence.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/model_paths.hpp"
@@ -53,9 +53,11 @@ void run(const DetectArgs& a) {
         options.classes = detect::walker_classes();
     detect::Detector detector(detect::find_model(manifest, name), dir, options);
     if (!a.image.empty()) {
-        const cv::Mat image = cv::imread(a.image, cv::IMREAD_COLOR);
-        if (image.empty())
-            throw Error(a.image + ": cannot read the image");
+        cv::Mat image = io::read_image(a.image);  // throws, naming the file
+        if (image.depth() != CV_8U)
+            image.convertTo(image, CV_8U, 1.0 / 256);
+        if (image.channels() == 1)
+            cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);  // the detector takes colour
         const auto ds = detector.detect(image);
         if (!a.out.empty()) {
             cv::Mat annotated = image.clone();
@@ -65,8 +67,7 @@ void run(const DetectArgs& a) {
                             cv::Point(static_cast<int>(d.box.x), static_cast<int>(d.box.y) + 14),
                             cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 255, 0), 1);
             }
-            if (!cv::imwrite(a.out, annotated))
-                throw Error(a.out + ": cannot write");
+            io::write_image(a.out, annotated);
         }
         std::cout << nlohmann::json{{"model", name}, {"detections", to_json(ds)}}.dump() << std::endl;
         return;
