@@ -41,7 +41,15 @@ cv::Mat read_image(const std::string& path) {
         std::string why;
         if (auto image = decode_jpeg(bytes.data(), bytes.size(), JpegOutput::as_stored, &why))
             return *image;
-        // CMYK and the like: OpenCV's decoder may read them.
+        // CMYK and the like: OpenCV's decoder may read them. If not, libjpeg's reason is the one to give.
+        cv::Mat image;
+        try {
+            image = opencv_media().read_image(path);
+        } catch (const Error&) {
+        }
+        if (image.empty())
+            throw Error(path + ": not a readable JPEG (" + why + ")");
+        return image;
     }
     if (bytes.empty())
         throw Error(path + ": empty image file");

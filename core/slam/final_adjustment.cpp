@@ -50,6 +50,11 @@ void keep_only_outliers(PreparedBundle& bundle) {
 
 }  // namespace
 
+bool prefers_candidate(const FinalAdjustment& spreads, double default_margin) {
+    return spreads.spread_default && spreads.spread_candidate &&
+           *spreads.spread_candidate < default_margin * *spreads.spread_default;
+}
+
 FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map,
                                         const FinalAdjustmentOptions& options) {
     const auto start = std::chrono::steady_clock::now();
@@ -69,8 +74,7 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
         if (other && solve_bundle(other_context, *other, solve)) {
             result.spread_default = spread_of_solution(map, chosen);
             result.spread_candidate = spread_of_solution(map, *other);
-            if (result.spread_default && result.spread_candidate &&
-                *result.spread_candidate < *result.spread_default) {
+            if (prefers_candidate(result, options.default_margin)) {
                 chosen = std::move(*other);
                 result.aligned_sigma = options.candidate_sigma;
             }

@@ -129,6 +129,7 @@ void Recorder::finish() {
                 final_bundle_adjustment(ctx_, map_,
                                         {.iterations = 20,
                                          .candidate_sigma = options_.final_candidate_aligned_sigma,
+                                         .default_margin = options_.final_candidate_margin,
                                          .threads = threads});
         }
         refine_frame_poses();

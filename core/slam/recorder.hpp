@@ -72,6 +72,17 @@ struct RecorderOptions {
     // at 0.05, 11 of 12 at 0.1).
     // KITTI 07 still keeps 1 (the floor is measured under one solution only).
     double final_candidate_aligned_sigma = 0.05;
+    // The final adjustment keeps the default weight only when the candidate's floor drifts more
+    // than this many times the default's. Why (2026-12-22): threaded at the camera's rate, square
+    // seed 2 makes 54-58 keyframes in some runs instead of 68-73; then the floor drifted 0.64-0.88 %
+    // under the default weight against 0.99-1.05 % under the candidate, the default was kept, and
+    // the map was 0.27-0.32 % off the truth, where the candidate gives 0.14-0.16 % (forced, 6
+    // runs). Sequential over the five routes, seeds 1-6: 30 of 30 under the bar as before, mean
+    // 0.068 -> 0.067 %, worst 0.137 -> 0.126 % (the default is kept on straight seeds 4 and 5,
+    // 0.40 / 0.72 % and 0.77 / 1.17 %). Where the tight weights were wrong (KITTI 07, 2026-12-21)
+    // they doubled the floor's drift (0.76 -> 1.65 %); today its floor is measured under the
+    // default only, which it keeps (0.2405 m, unchanged).
+    double final_candidate_margin = 1.5;
     // When the recording ends, each tracked frame's pose is solved again against the final map
     // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
     bool refine_frame_poses = true;

@@ -188,6 +188,16 @@ TEST(JpegFile, DamagedDataIsSaidAndNotAJpegIsRefused) {
     EXPECT_FALSE(decode_jpeg(junk.data(), junk.size(), JpegOutput::grey, &why).has_value());
     EXPECT_FALSE(why.empty());
     EXPECT_FALSE(decode_jpeg(bytes.data() + 2, bytes.size() - 2, JpegOutput::grey, &why).has_value());
+    // As a file: the error names it and says what libjpeg found.
+    test::TempDir dir;
+    spit(dir.file("junk.jpg"), junk);
+    try {
+        read_image(dir.file("junk.jpg"));
+        ADD_FAILURE() << "junk.jpg was read";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("junk.jpg: not a readable JPEG ("), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(JpegFile, WritesWhatOpenCvReads) {

@@ -14,6 +14,7 @@ struct RecorderResearchArgs {
     double aligned_sigma = slam::RecorderOptions{}.aligned_observation_sigma;
     double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
     double final_candidate_sigma = slam::RecorderOptions{}.final_candidate_aligned_sigma;
+    double final_candidate_margin = slam::RecorderOptions{}.final_candidate_margin;
 
     // `options` with the knobs set.
     slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
@@ -22,6 +23,7 @@ struct RecorderResearchArgs {
         options.aligned_observation_sigma = aligned_sigma;
         options.shared_view_deg = shared_view_deg;
         options.final_candidate_aligned_sigma = final_candidate_sigma;
+        options.final_candidate_margin = final_candidate_margin;
         return options;
     }
 };
@@ -47,6 +49,11 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
                     "the solution whose floor stays more level (default 0.05; 0 = off; see "
                     "slam/final_adjustment.hpp)")
         ->check(CLI::Range(0.0, 10.0));
+    cmd->add_option("--final-candidate-margin", a.final_candidate_margin,
+                    "research: the default weight is kept only when the candidate's floor drifts more than "
+                    "this many times the default's (default 1.5; 1 = whichever is more level; see "
+                    "slam::RecorderOptions::final_candidate_margin)")
+        ->check(CLI::Range(1.0, 10.0));
 }
 
 }  // namespace blindnav::cli
