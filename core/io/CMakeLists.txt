@@ -12,9 +12,13 @@ target_link_libraries(blindnav_opencv_media PRIVATE opencv_core opencv_imgcodecs
 set_target_properties(blindnav_opencv_media PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
 include(GNUInstallDirs)
 set(BLINDNAV_MEDIA_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/blindnav)
+# Installed, the plugin is found from the executable's folder (whatever the prefix); run from the
+# build tree, at its path there.
+file(RELATIVE_PATH BLINDNAV_MEDIA_PLUGIN_FROM_BINDIR ${CMAKE_INSTALL_FULL_BINDIR}
+     ${BLINDNAV_MEDIA_PLUGIN_DIR}/libblindnav_opencv_media.so)
 target_compile_definitions(blindnav_io PRIVATE
-  BLINDNAV_MEDIA_PLUGIN_INSTALLED="${BLINDNAV_MEDIA_PLUGIN_DIR}/libblindnav_opencv_media.so"
+  BLINDNAV_MEDIA_PLUGIN_FROM_BINDIR="${BLINDNAV_MEDIA_PLUGIN_FROM_BINDIR}"
   BLINDNAV_MEDIA_PLUGIN_BUILT="$<TARGET_FILE:blindnav_opencv_media>")
 # Whatever links blindnav_io can load the plugin from the build tree.
 add_dependencies(blindnav_io blindnav_opencv_media)
-install(TARGETS blindnav_opencv_media LIBRARY DESTINATION ${BLINDNAV_MEDIA_PLUGIN_DIR})
+install(TARGETS blindnav_opencv_media LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/blindnav)

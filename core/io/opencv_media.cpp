@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -12,13 +13,17 @@
 namespace blindnav::io {
 namespace {
 
-// Where the plugin is looked for, in order: $BLINDNAV_MEDIA_PLUGIN, the installed one, the one in
-// the build tree (both set by CMake).
+// Where the plugin is looked for, in order: $BLINDNAV_MEDIA_PLUGIN; where it is installed beside
+// the running executable (its own prefix, so that another installation's plugin is never taken);
+// the build tree (both paths set by CMake).
 std::vector<std::string> plugin_candidates() {
     std::vector<std::string> paths;
     if (const char* env = std::getenv("BLINDNAV_MEDIA_PLUGIN"); env != nullptr && *env != '\0')
         paths.emplace_back(env);
-    paths.emplace_back(BLINDNAV_MEDIA_PLUGIN_INSTALLED);
+    std::error_code error;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (!error)
+        paths.push_back((exe.parent_path() / BLINDNAV_MEDIA_PLUGIN_FROM_BINDIR).lexically_normal().string());
     paths.emplace_back(BLINDNAV_MEDIA_PLUGIN_BUILT);
     return paths;
 }
