@@ -99,7 +99,7 @@ void run(const RecordArgs& a) {
         progress.update(frames, std::max(frames, seq->size()));
     }
     // Seconds without a progress line otherwise: the adjustment of the whole map.
-    std::cerr << "record: all frames tracked; adjusting the whole map\n";
+    std::cerr << "record: the sequence has ended; adjusting the whole map\n";
     const auto walked = std::chrono::steady_clock::now();
     recorder.finish();
     if (a.real_time)
