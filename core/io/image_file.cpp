@@ -8,6 +8,8 @@
 #include <iterator>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/common/error.hpp"
 #include "core/io/jpeg_codec.hpp"
 #include "core/io/opencv_media.hpp"
@@ -56,6 +58,15 @@ cv::Mat read_image(const std::string& path) {
     cv::Mat image = opencv_media().read_image(path);
     if (image.empty())
         throw Error(path + ": missing or unreadable image");
+    return image;
+}
+
+cv::Mat read_colour_image(const std::string& path) {
+    cv::Mat image = read_image(path);
+    if (image.depth() != CV_8U)
+        image.convertTo(image, CV_8U, 1.0 / 256);
+    if (image.channels() == 1)
+        cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
     return image;
 }
 

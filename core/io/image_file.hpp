@@ -21,6 +21,11 @@ namespace blindnav::io {
 // EXIF. Throws blindnav::Error naming the file when it is missing or cannot be decoded.
 cv::Mat read_image(const std::string& path);
 
+// As cv::imread(path, IMREAD_COLOR): 8-bit BGR whatever the file holds, grey repeated in the three
+// channels. 16-bit samples are rounded to the nearest level, where imread truncates: at most one
+// level apart. Throws as read_image does.
+cv::Mat read_colour_image(const std::string& path);
+
 // By the file's extension: .png (zlib level `png_compression`), .jpg/.jpeg (quality 95), others
 // through OpenCV. Throws blindnav::Error naming the file.
 void write_image(const std::string& path, const cv::Mat& image, int png_compression = 6);

@@ -34,6 +34,14 @@ void on_jpeg_message(j_common_ptr info, int level) {
         ++reinterpret_cast<JpegErrors*>(info->err)->warnings;
 }
 
+// The error manager for a compress or decompress struct: errors jump, warnings are counted.
+jpeg_error_mgr* error_manager(JpegErrors* errors) {
+    jpeg_error_mgr* manager = jpeg_std_error(&errors->manager);
+    manager->error_exit = on_jpeg_error;
+    manager->emit_message = on_jpeg_message;
+    return manager;
+}
+
 struct JpegLayout {
     int width = 0, height = 0, channels = 0;
     int orientation = 1;  // EXIF: 1 upright ... 8
@@ -158,9 +166,7 @@ std::optional<cv::Mat> decode_jpeg(const std::uint8_t* data, std::size_t bytes, 
     }
     JpegErrors errors;
     jpeg_decompress_struct info{};
-    info.err = jpeg_std_error(&errors.manager);
-    errors.manager.error_exit = on_jpeg_error;
-    errors.manager.emit_message = on_jpeg_message;
+    info.err = error_manager(&errors);
     jpeg_create_decompress(&info);
     struct Destroy {
         jpeg_decompress_struct& info;
@@ -195,9 +201,7 @@ void write_jpeg(const std::string& path, const cv::Mat& image, int quality) {
         throw Error(path + ": cannot create: " + std::strerror(errno));
     JpegErrors errors;
     jpeg_compress_struct info{};
-    info.err = jpeg_std_error(&errors.manager);
-    errors.manager.error_exit = on_jpeg_error;
-    errors.manager.emit_message = on_jpeg_message;
+    info.err = error_manager(&errors);
     jpeg_create_compress(&info);
     const bool written = write_rows(&info, &errors, file, image, quality);
     jpeg_destroy_compress(&info);

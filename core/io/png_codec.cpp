@@ -64,7 +64,9 @@ bool read_header(png_structp png, png_infop info, MemoryReader* reader, PngLayou
         png_set_palette_to_rgb(png);
     if (colour == PNG_COLOR_TYPE_GRAY && depth < 8)
         png_set_expand_gray_1_2_4_to_8(png);
-    png_set_strip_alpha(png);  // transparency (tRNS) is not turned into alpha: nothing to strip there
+    // Alpha dropped, not composed, as imread does (a palette's transparency, which expanding the
+    // palette turns into alpha, included).
+    png_set_strip_alpha(png);
     if (depth == 16)
         png_set_swap(png);  // PNG stores big-endian samples
     png_set_bgr(png);

@@ -69,7 +69,7 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
         std::count_if(ba.cameras.begin(), ba.cameras.end(), [](const BaCamera& c) { return !c.fixed; });
     options.linear_solver_type = free_cameras <= 60 ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
     options.max_num_iterations = opts.iterations;
-    options.num_threads = std::max(1, opts.threads);
+    options.num_threads = 1;
     std::optional<StopWhenAsked> stop;
     if (opts.stop != nullptr) {
         stop.emplace(*opts.stop, opts.min_iterations);

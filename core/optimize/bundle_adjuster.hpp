@@ -43,9 +43,6 @@ struct BaOptions {
     // solve (or during its first evaluation) leaves the start untouched, yet the outlier test still
     // runs on that unadjusted start and removes observations.
     int min_iterations = 0;
-    // Ceres' threads. More than one changes the order of its sums, and so the solution's last bits,
-    // from run to run: for solves that nothing runs beside (the end of a threaded recording).
-    int threads = 1;
 };
 
 // `camera` is the ideal pinhole (observations are undistorted). Optimizes in place. Returns false when the

@@ -315,14 +315,10 @@ PhotoLibrary load_photos(const std::string& dir) {
     for (const auto& f : files) {
         cv::Mat img;
         try {
-            img = io::read_image(f.string());
+            img = io::read_colour_image(f.string());
         } catch (const Error&) {
             continue;  // an unreadable photo is left out, as before
         }
-        if (img.depth() != CV_8U)
-            img.convertTo(img, CV_8U, 1.0 / 256);
-        if (img.channels() == 1)
-            cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
         const double s = 1024.0 / std::max(img.cols, img.rows);
         if (s < 1)
             cv::resize(img, img, cv::Size(), s, s, cv::INTER_AREA);

@@ -60,7 +60,7 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
     const auto start = std::chrono::steady_clock::now();
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
-    const optimize::BaOptions solve{.iterations = options.iterations, .threads = options.threads};
+    const optimize::BaOptions solve{.iterations = options.iterations};
     std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map);
     if (!prepared || !solve_bundle(context, *prepared, solve))
         return result;

@@ -36,15 +36,15 @@ struct FinalAdjustmentOptions {
     // The default solution is kept only when the candidate's floor drifts more than this many
     // times the default's (RecorderOptions::final_candidate_margin says why); 1 = the more level.
     double default_margin = 1;
-    int threads = 1;  // optimize::BaOptions::threads
 };
 
 // Adjusts every keyframe and point (the first keyframe fixed), once with context.aligned_sigma and,
 // when asked, once with the candidate sigma; applies the candidate unless the default's floor
-// stays more level by `default_margin`, and the default one when the floor cannot judge both. Returns what
-// was chosen. The two solves run one after the other, and only the first one's solution and outliers are kept
-// during the second: at the end of an 800-frame recording each one's observations are some 8 MB, and the peak
-// of the recording's memory is this adjustment.
+// stays more level by `default_margin`, and the default one when the floor cannot judge both.
+// Returns what was chosen. The two solves run one after the other, and only the first one's
+// solution and outliers are kept during the second: at the end of the 810-frame route each
+// solve's observations are about 9 MB (143,000 of 64 bytes), and this adjustment is the peak of
+// the recording's memory.
 FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& map,
                                         const FinalAdjustmentOptions& options);
 

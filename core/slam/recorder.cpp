@@ -120,18 +120,14 @@ void Recorder::finish() {
     {
         auto lock = map_.lock();
         mapper_.release_views();
-        if (options_.final_global_bundle_adjustment) {
-            // Tracking has ended, so a threaded recording gives the solves every core; a sequential
-            // one keeps one thread, whose sums come out the same on every run.
-            const int threads =
-                options_.sequential ? 1 : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+        // One Ceres thread: on the 810-frame route's final map two threads took 6.0-6.1 s
+        // against 4.9-5.0 s for one (2 runs each, same map).
+        if (options_.final_global_bundle_adjustment)
             final_adjustment_ =
                 final_bundle_adjustment(ctx_, map_,
                                         {.iterations = 20,
                                          .candidate_sigma = options_.final_candidate_aligned_sigma,
-                                         .default_margin = options_.final_candidate_margin,
-                                         .threads = threads});
-        }
+                                         .default_margin = options_.final_candidate_margin});
         refine_frame_poses();
     }
 }

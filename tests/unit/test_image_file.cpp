@@ -210,6 +210,22 @@ TEST(JpegFile, WritesWhatOpenCvReads) {
     EXPECT_LT(cv::norm(back, image, cv::NORM_L1) / static_cast<double>(image.total() * 3), 3.0);
 }
 
+TEST(ImageFile, ColourIsReadAsImreadColourReadsIt) {
+    test::TempDir dir;
+    std::vector<std::uint8_t> grey_jpeg;
+    cv::Mat grey_scene;
+    cv::extractChannel(scene(40, 60), grey_scene, 0);
+    ASSERT_TRUE(cv::imencode(".jpg", grey_scene, grey_jpeg));
+    spit(dir.file("grey.jpg"), grey_jpeg);
+    ASSERT_TRUE(cv::imwrite(dir.file("grey.png"), noise(20, 30, CV_8UC1, 11)));
+    ASSERT_TRUE(cv::imwrite(dir.file("bgr.png"), noise(20, 30, CV_8UC3, 12)));
+    for (const char* name : {"grey.jpg", "grey.png", "bgr.png"}) {
+        const cv::Mat ours = read_colour_image(dir.file(name));
+        EXPECT_TRUE(identical(ours, cv::imread(dir.file(name), cv::IMREAD_COLOR))) << name;
+        EXPECT_EQ(ours.type(), CV_8UC3) << name;
+    }
+}
+
 TEST(ImageFile, OtherFormatsGoThroughOpenCvsCodecs) {
     test::TempDir dir;
     const cv::Mat image = noise(16, 24, CV_8UC3, 9);

@@ -53,11 +53,8 @@ void run(const DetectArgs& a) {
         options.classes = detect::walker_classes();
     detect::Detector detector(detect::find_model(manifest, name), dir, options);
     if (!a.image.empty()) {
-        cv::Mat image = io::read_image(a.image);  // throws, naming the file
-        if (image.depth() != CV_8U)
-            image.convertTo(image, CV_8U, 1.0 / 256);
-        if (image.channels() == 1)
-            cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);  // the detector takes colour
+        const cv::Mat image =
+            io::read_colour_image(a.image);  // the detector takes colour; throws, naming the file
         const auto ds = detector.detect(image);
         if (!a.out.empty()) {
             cv::Mat annotated = image.clone();
