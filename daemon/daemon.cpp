@@ -351,7 +351,7 @@ void Daemon::end_session() {
         return;
     log_ << "daemon: ending " << session_->mode() << " after " << session_->frames() << " frames"
          << std::endl;
-    // Finishing a recording adjusts the whole map: seconds (about 6 for an 800-frame route) in
+    // Finishing a recording adjusts the whole map: seconds (6.4-6.6 for an 810-frame route, bench_record.py) in
     // which the helper would otherwise hear nothing.
     if (std::string_view(session_->mode()) == "record")
         announce(say("map", "Saving the map.", kInfoPriority, "mode", "short"));

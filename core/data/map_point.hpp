@@ -72,6 +72,10 @@ class MapPoint {
 
     bool bad() const { return bad_; }
     void set_bad() { bad_ = true; }
+    // Triangulated by local mapping and not yet through its keyframe's local adjustment: tracking
+    // leaves it out (see LocalMapper::process). Not saved: a finished map has none.
+    bool provisional() const { return provisional_; }
+    void set_provisional(bool p) { provisional_ = p; }
 
   private:
     PointId id_;
@@ -86,6 +90,7 @@ class MapPoint {
     double min_distance_ = 0, max_distance_ = 1e9;
     int visible_ = 1, found_ = 1;
     bool bad_ = false;
+    bool provisional_ = false;
 };
 
 }  // namespace blindnav::data

@@ -72,7 +72,12 @@ void LocalMapper::process(data::KeyframeId id) {
     const auto t2 = clock::now();
     double unlocked_ms = 0;
     // Local bundle adjustment. The solve runs without the map lock, so that tracking goes on; the
-    // result is written back under it (points and keyframes culled meanwhile are skipped).
+    // result is written back under it (points and keyframes culled meanwhile are skipped). The
+    // points just triangulated stay provisional until then: tracking leaves them out. In a turn
+    // (little parallax) fresh points can lie far off, and tracked against them a frame settled on a
+    // wrong pose with 200-300 inliers and became a keyframe there (threaded U seed 1: a 5 cm jump,
+    // three frames long; contended runs 8 of 20 over the bar, worst 0.69 %, against 1 of 20 and
+    // 0.16 % with the frame refinement beside it, issue 4's note of 2026-12-22, third session).
     if (interrupt_.load()) {
         ++stats_.bundles_skipped;
     } else {
@@ -90,6 +95,7 @@ void LocalMapper::process(data::KeyframeId id) {
         if (solved)
             apply_bundle(ctx_, map_, bundle);
     }
+    release_provisional_points();
     const auto t3 = clock::now();
     cull_keyframes(id);
     const auto t4 = clock::now();
@@ -98,6 +104,14 @@ void LocalMapper::process(data::KeyframeId id) {
     stats_.fuse_ms += ms(t1, t2);
     stats_.bundle_ms += ms(t2, t3);
     stats_.cull_ms += ms(t3, t4);
+}
+
+void LocalMapper::release_provisional_points() {
+    for (data::PointId id : provisional_) {
+        if (data::MapPoint* p = map_.point(id))
+            p->set_provisional(false);
+    }
+    provisional_.clear();
 }
 
 void LocalMapper::cull_recent_points(data::KeyframeId current) {
@@ -157,6 +171,8 @@ void LocalMapper::triangulate(data::KeyframeId current) {
             if (ratio_dist * factor < ratio_octave || ratio_dist > ratio_octave * factor)
                 continue;
             data::MapPoint& p = map_.add_point(*x, current);
+            p.set_provisional(true);
+            provisional_.push_back(p.id());
             map_.associate(current, ui, p.id());
             map_.associate(nid, uj, p.id());
             map_.update_point_appearance(p.id(), ctx_.level_scales);

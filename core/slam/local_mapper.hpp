@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <deque>
+#include <vector>
 
 #include "core/data/map.hpp"
 #include "core/slam/map_maintenance.hpp"
@@ -52,12 +53,14 @@ class LocalMapper {
     void fuse_duplicates(data::KeyframeId current);
     PreparedBundle prepare_local_bundle(data::KeyframeId current);
     void cull_keyframes(data::KeyframeId current);
+    void release_provisional_points();  // tracking may use them from now on
 
     const SlamContext& ctx_;
     data::Map& map_;
     bool align_;
     ObservationAligner aligner_;
     std::deque<data::PointId> recent_points_;
+    std::vector<data::PointId> provisional_;  // triangulated for the keyframe being mapped
     LocalMapperStats stats_;
     std::atomic<bool> interrupt_{false};
     std::atomic<bool> adjusting_{false};

@@ -205,7 +205,7 @@ LocalMapResult track_local_map(const SlamContext& ctx, const data::Map& map, Fra
             if (id == data::kNone || !seen.insert(id).second || is_already(id))
                 continue;
             const data::MapPoint* p = map.point(id);
-            if (p == nullptr)
+            if (p == nullptr || p->provisional())
                 continue;
             const auto px = pixel_in_image(ctx, frame.world_to_camera, p->position());
             if (!px)

@@ -292,7 +292,9 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const int min_obs = map_.keyframe_count() <= 2 ? 2 : 3;
     int ref_tracked = 0;
     for (data::PointId id : ref->points()) {
-        if (const data::MapPoint* p = map_.point(id); p != nullptr && p->observation_count() >= min_obs)
+        // Provisional points are not tracked (LocalMapper::process): not counted against the frame.
+        if (const data::MapPoint* p = map_.point(id);
+            p != nullptr && !p->provisional() && p->observation_count() >= min_obs)
             ++ref_tracked;
     }
     const std::uint64_t since = frame.index - last_keyframe_frame_;

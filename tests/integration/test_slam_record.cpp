@@ -287,7 +287,14 @@ TEST(SlamRecord, TheFramesSeenWhileInitializingAreTracked) {
 }
 
 TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
-    const RecordRun r = record_route("L", false);
+    std::unique_ptr<slam::Recorder> rec;
+    const RecordRun r = record_route("L", false, &rec);
+    // Points are provisional only while their keyframe is being mapped: a finished map has none
+    // (they are not saved, and localization would never match them).
+    std::size_t provisional = 0;
+    for (data::PointId id : rec->map().point_ids())
+        provisional += rec->map().point(id)->provisional() ? 1 : 0;
+    EXPECT_EQ(provisional, 0u);
     std::cerr << "L threaded: " << r.tracked << "/" << r.frames << " tracked, " << r.keyframes
               << " keyframes, ATE " << r.ate_rmse * 1000 << " mm\n";
     ASSERT_GE(r.first_ok, 0);
