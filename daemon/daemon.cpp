@@ -351,8 +351,8 @@ void Daemon::end_session() {
         return;
     log_ << "daemon: ending " << session_->mode() << " after " << session_->frames() << " frames"
          << std::endl;
-    // Finishing a recording adjusts the whole map: seconds (6.4-6.6 for an 810-frame route, bench_record.py)
-    // in which the helper would otherwise hear nothing.
+    // Finishing a recording adjusts the whole map: seconds (7-8 for an 810-frame route,
+    // bench_record.py) in which the helper would otherwise hear nothing.
     if (std::string_view(session_->mode()) == "record")
         announce(say("map", "Saving the map.", kInfoPriority, "mode", "short"));
     std::optional<Announcement> a = session_->finish();

@@ -30,7 +30,16 @@ struct FinalAdjustment {
 };
 
 struct FinalAdjustmentOptions {
-    int iterations = 20;
+    // At most; a solve stops sooner once converged. The default weight converges in about 9; the
+    // stiff candidate (aligned observations at 0.05, many in the Huber kernel's linear part) only
+    // slowly, 44-47 on U seed 1 and the 810-frame route, and the last iterations move the map's
+    // scale drift, not its cost. U seed 1 under grey jitter 8, sequential: 0.226 % off the truth
+    // at 20, 0.109 at 25, 0.057 at 30, 0.056 at 50 (an adjustment started from the truth with the
+    // same weights: 0.13 %). Five routes x seeds 1-6 at 50: mean 0.0666 -> 0.0665 %, and U seed
+    // 1's other seven jitters unchanged. 50 cost the 810-frame route about 3 s (finishing 6 -> 9 s
+    // after the walk, 27 s of video recorded in 26-27 s as fast, at the bar); 30 about 1-1.5 s
+    // (2026-12-22, fifth session).
+    int iterations = 30;
     // Aligned observations' sigma of the second solve; 0 (or context.aligned_sigma) solves once.
     double candidate_sigma = 0;
     // The default solution is kept only when the candidate's floor drifts more than this many

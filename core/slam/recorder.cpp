@@ -125,8 +125,7 @@ void Recorder::finish() {
         if (options_.final_global_bundle_adjustment)
             final_adjustment_ =
                 final_bundle_adjustment(ctx_, map_,
-                                        {.iterations = 20,
-                                         .candidate_sigma = options_.final_candidate_aligned_sigma,
+                                        {.candidate_sigma = options_.final_candidate_aligned_sigma,
                                          .default_margin = options_.final_candidate_margin});
         refine_frame_poses();
     }

@@ -239,6 +239,21 @@ TEST(CliEvalRoutes, AlignedObservationsAgreeBetterWithTheTruth) {
               plain.at("truth_check").at("share_beyond_3_sigma").get<double>());
 }
 
+// The final adjustment must run until its stiff candidate has converged (FinalAdjustmentOptions::
+// iterations): on this walk, sequential and so repeatable, its last iterations take the drift
+// out of U's turn. Measured 0.226 % at 20 iterations, 0.109 at 25, 0.057 at 30 and 0.056 at 50.
+TEST(CliEvalRoutes, TheFinalAdjustmentConvergesOnAHardWalk) {
+    const std::filesystem::path photos = test::shared_path("photos");
+    if (photos.empty())
+        GTEST_SKIP() << "shared/photos is absent: skipping";
+    const auto [run, summary] =
+        single_run("--routes U --seeds 1 --grey-jitter 8 --textures " + photos.string());
+    ASSERT_TRUE(run.is_object() && summary.is_object());
+    EXPECT_EQ(summary.at("textures"), "photos");
+    EXPECT_EQ(run.at("final_aligned_sigma").get<double>(), 0.05);
+    EXPECT_LT(run.at("ate_percent").get<double>(), 0.15);
+}
+
 TEST(CliEvalRoutes, AnUnknownRouteIsRefusedByName) {
     const auto r = test::run_command(kExe + " eval routes --routes straight,spiral --seeds 1", true);
     EXPECT_NE(r.exit_code, 0);
