@@ -16,6 +16,7 @@ blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIB
 blindnav_test(test_bundle_weights unit SOURCES test_bundle_weights.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_aligned_error_model unit SOURCES test_aligned_error_model.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_frame_refinement unit SOURCES test_frame_refinement.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
+blindnav_test(test_track_local_map unit SOURCES test_track_local_map.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_final_adjustment_choice unit SOURCES test_final_adjustment_choice.cpp LIBS blindnav_slam)
 blindnav_test(test_patch_alignment unit SOURCES test_patch_alignment.cpp LIBS blindnav_match opencv_imgproc)
 blindnav_test(test_image_sharpness unit SOURCES test_image_sharpness.cpp LIBS blindnav_feature blindnav_sim opencv_imgproc)
