@@ -1,5 +1,6 @@
 #include "daemon/mode_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/error.hpp"
@@ -27,14 +28,20 @@ std::string metres_text(double m) {
 
 }  // namespace
 
-std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread) {
+std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread,
+                           double unjoined_seconds) {
     std::string s = spoken_name(map_name) + " saved";
+    // A part that tracking lost and never found again is not in the map: the route has a gap.
+    const std::string gap = unjoined_seconds >= 1
+                                ? " " + std::to_string(static_cast<int>(unjoined_seconds)) +
+                                      " seconds of the walk could not be joined: record it again."
+                                : "";
     if (!length_m)
-        return s + ", but its floor was not found: verify it before use.";
+        return s + ", but its floor was not found: verify it before use." + gap;
     s += ", " + metres_text(*length_m);
     if (scale_spread > session::kMaxScaleSpread)
         s += ", but its scale drifts: verify it before use";
-    return s + ".";
+    return s + "." + gap;
 }
 
 namespace {
@@ -96,7 +103,10 @@ class RecordSession final : public ModeSession {
                 // No floor, no metric length: the sentence says so.
             }
             saved_bytes_ = saved.bytes;
-            return say("map", saved_sentence(name_, length, spread), kInfoPriority, "arrived", "triple");
+            const double unjoined_s =
+                static_cast<double>(recorder_.segments().frames_dropped) / std::max(1.0, camera_.fps);
+            return say("map", saved_sentence(name_, length, spread, unjoined_s), kInfoPriority, "arrived",
+                       "triple");
         } catch (const Error& e) {
             save_error_ = e.what();
             return say("error", "The map could not be saved.", kUrgentPriority, "error", "long");

@@ -52,4 +52,13 @@ struct Sim3 {
     }
 };
 
+// A world-to-camera pose carried by `s` from the coordinates `s` maps from into those it maps to
+// (x_to = s(x_from)): the same view, its translation in the new scale.
+inline Eigen::Isometry3d carried_world_to_camera(const Eigen::Isometry3d& world_to_camera, const Sim3& s) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = world_to_camera.linear() * s.rotation.transpose();
+    t.translation() = s.scale * world_to_camera.translation() - t.linear() * s.translation;
+    return t;
+}
+
 }  // namespace blindnav

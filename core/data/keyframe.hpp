@@ -62,6 +62,12 @@ class Keyframe {
     bool bad() const { return bad_; }
     void set_bad() { bad_ = true; }
 
+    // The map segment the keyframe belongs to: a recording that loses track for good starts a new
+    // segment, with its own coordinates, until it is merged into an earlier one
+    // (slam::MapMerger). A finished or stored map has one segment.
+    int segment() const { return segment_; }
+    void set_segment(int segment) { segment_ = segment; }
+
   private:
     KeyframeId id_;
     std::uint64_t frame_index_;
@@ -75,6 +81,7 @@ class Keyframe {
     Pyramid pyramid_;
     int width_, height_;
     bool bad_ = false;
+    int segment_ = 0;
 };
 
 }  // namespace blindnav::data

@@ -300,6 +300,55 @@ std::vector<KeyframeId> Map::keyframes_in_order() const {
     return order_;
 }
 
+std::vector<KeyframeId> Map::keyframes_in_order(int segment) const {
+    std::vector<KeyframeId> out;
+    for (KeyframeId id : keyframes_in_order()) {
+        if (const Keyframe* kf = keyframe(id); kf != nullptr && kf->segment() == segment)
+            out.push_back(id);
+    }
+    return out;
+}
+
+void Map::merge_segment(int from, int into, const Sim3& s) {
+    const std::vector<KeyframeId> moving = keyframes_in_order(from);
+    // Retired keyframes whose chain ends in the moving segment: found before anything moves.
+    std::vector<KeyframeId> retired_here;
+    for (const auto& [id, r] : retired_) {
+        KeyframeId at = r.anchor;
+        for (std::size_t step = 0; step <= retired_.size() && keyframe(at) == nullptr; ++step) {
+            const auto next = retired_.find(at);
+            if (next == retired_.end())
+                break;
+            at = next->second.anchor;
+        }
+        if (const Keyframe* kf = keyframe(at); kf != nullptr && kf->segment() == from)
+            retired_here.push_back(id);
+    }
+    for (KeyframeId id : retired_here)
+        retired_[id].camera_from_anchor.translation() *= s.scale;
+    std::vector<PointId> points;
+    for (KeyframeId id : moving) {
+        for (PointId p : keyframe(id)->points()) {
+            if (p != kNone && point(p) != nullptr)
+                points.push_back(p);
+        }
+    }
+    std::sort(points.begin(), points.end());
+    points.erase(std::unique(points.begin(), points.end()), points.end());
+    for (PointId p : points)
+        point(p)->set_position(s.apply(point(p)->position()));
+    for (KeyframeId id : moving) {
+        Keyframe* kf = keyframe(id);
+        kf->set_world_to_camera(carried_world_to_camera(kf->world_to_camera(), s));
+        kf->set_segment(into);
+    }
+}
+
+void Map::erase_segment(int segment) {
+    for (KeyframeId id : keyframes_in_order(segment))
+        erase_keyframe(id);
+}
+
 std::vector<PointId> Map::point_ids() const {
     std::vector<PointId> out;
     out.reserve(points_.size());

@@ -11,6 +11,7 @@
 
 #include <absl/container/flat_hash_map.h>
 
+#include "core/common/sim3.hpp"
 #include "core/data/keyframe.hpp"
 #include "core/data/map_point.hpp"
 
@@ -71,6 +72,14 @@ class Map {
     std::size_t point_count() const { return points_.size(); }
     // Keyframes in the order they were recorded (the route), culled ones left out.
     std::vector<KeyframeId> keyframes_in_order() const;
+    // The same, of one segment only (Keyframe::segment).
+    std::vector<KeyframeId> keyframes_in_order(int segment) const;
+    // Carries segment `from` into the coordinates of segment `into` (x_into = s(x_from)): its
+    // keyframes, the points they see and the keyframes retired into them (whose relative poses
+    // take the new scale); they belong to `into` afterwards. Segments share no point before.
+    void merge_segment(int from, int into, const Sim3& s);
+    // Erases every keyframe of the segment and the points only they saw.
+    void erase_segment(int segment);
     std::vector<PointId> point_ids() const;
 
   private:

@@ -55,8 +55,8 @@ void LocalMapper::process(data::KeyframeId id) {
     }
     map_.update_covisibility(id);
     ++stats_.keyframes_processed;
-    if (map_.keyframe_count() < 3)
-        return;  // the initial pair was adjusted already
+    if (map_.keyframes_in_order(kf->segment()).size() < 3)
+        return;  // the initial pair (of the map, or of a new segment) was adjusted already
     using clock = std::chrono::steady_clock;
     auto ms = [](clock::time_point a, clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
@@ -253,7 +253,8 @@ PreparedBundle LocalMapper::prepare_local_bundle(data::KeyframeId current) {
     std::set<data::KeyframeId> active{current};
     for (data::KeyframeId nid : kf->best_covisible(kLocalWindow))
         active.insert(nid);
-    const auto order = map_.keyframes_in_order();
+    // The segment's first keyframe holds its coordinates (each segment has its own).
+    const auto order = map_.keyframes_in_order(kf->segment());
     return prepare_bundle(ctx_, map_, active, order.front());
 }
 
@@ -261,7 +262,7 @@ void LocalMapper::cull_keyframes(data::KeyframeId current) {
     data::Keyframe* kf = map_.keyframe(current);
     if (kf == nullptr)
         return;
-    const auto order = map_.keyframes_in_order();
+    const auto order = map_.keyframes_in_order(kf->segment());
     for (data::KeyframeId nid : kf->best_covisible(30)) {
         if (nid == order[0] || (order.size() > 1 && nid == order[1]) || nid == current)
             continue;

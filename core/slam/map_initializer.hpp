@@ -17,9 +17,11 @@ struct InitialMap {
     data::KeyframeId first = data::kNone, second = data::kNone;
 };
 
-// Fills an empty map. On failure (too few points survive) the map is left empty and `reason` says why.
+// Starts map segment `segment` (the whole map when it is the first; Keyframe::segment): its first
+// keyframe is the segment's origin. On failure (too few points survive) nothing of it is left in
+// the map and `reason` says why; other segments are never touched.
 std::optional<InitialMap> create_initial_map(const SlamContext& context, data::Map& map, const Frame& first,
                                              const Frame& second, const solve::TwoViewResult& two_view,
-                                             std::string* reason);
+                                             int segment, std::string* reason);
 
 }  // namespace blindnav::slam

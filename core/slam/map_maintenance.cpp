@@ -121,8 +121,9 @@ int apply_bundle(const SlamContext& ctx, data::Map& map, const PreparedBundle& b
     return removed;
 }
 
-std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& ctx, const data::Map& map) {
-    const auto order = map.keyframes_in_order();
+std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& ctx, const data::Map& map,
+                                                    int segment) {
+    const auto order = segment < 0 ? map.keyframes_in_order() : map.keyframes_in_order(segment);
     if (order.empty())
         return std::nullopt;
     const std::set<data::KeyframeId> all(order.begin(), order.end());
@@ -135,8 +136,8 @@ void apply_global_bundle(const SlamContext& ctx, data::Map& map, const PreparedB
         map.update_covisibility(id);
 }
 
-void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations) {
-    std::optional<PreparedBundle> bundle = prepare_global_bundle(ctx, map);
+void global_bundle_adjustment(const SlamContext& ctx, data::Map& map, int iterations, int segment) {
+    std::optional<PreparedBundle> bundle = prepare_global_bundle(ctx, map, segment);
     if (bundle && solve_bundle(ctx, *bundle, {.iterations = iterations}))
         apply_global_bundle(ctx, map, *bundle);
 }

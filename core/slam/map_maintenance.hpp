@@ -29,10 +29,12 @@ bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, const opti
 // Writes the solution back and removes the outlier observations; returns how many it removed.
 int apply_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
 
-// Every keyframe of the route and every point, the first keyframe fixed; nothing when the map has
-// no keyframe. Applying also refreshes every keyframe's covisibility.
-std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& context, const data::Map& map);
+// Every keyframe of the route (of one segment when `segment` >= 0) and every point they see, the
+// first keyframe fixed; nothing when there is no keyframe. Applying also refreshes every keyframe's
+// covisibility.
+std::optional<PreparedBundle> prepare_global_bundle(const SlamContext& context, const data::Map& map,
+                                                    int segment = -1);
 void apply_global_bundle(const SlamContext& context, data::Map& map, const PreparedBundle& bundle);
-void global_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations);
+void global_bundle_adjustment(const SlamContext& context, data::Map& map, int iterations, int segment = -1);
 
 }  // namespace blindnav::slam

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <set>
 
 #include "core/slam/map_maintenance.hpp"
 
@@ -13,6 +15,13 @@ camera::OrbSettings doubled(camera::OrbSettings s) {
     return s;
 }
 
+TrackerOptions tracker_options(double fps, const RecorderOptions& options) {
+    TrackerOptions o = TrackerOptions::for_frame_rate(fps);
+    if (!options.new_segments)
+        o.new_segment_after_frames = 0;
+    return o;
+}
+
 }  // namespace
 
 Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
@@ -22,9 +31,10 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_, aligning_),
       loop_closer_(ctx_, map_),
+      merger_(ctx_, map_),
       tracker_(
           ctx_, map_, [this](data::KeyframeId id) { on_keyframe(id); }, [this] { return accepts_keyframe(); },
-          [this] { mapper_.interrupt(); }, TrackerOptions::for_frame_rate(settings.fps)) {
+          [this] { mapper_.interrupt(); }, tracker_options(settings.fps, options)) {
     ctx_ = make_slam_context(settings, extractor_);
     ctx_.aligned_sigma = options_.aligned_observation_sigma;
     ctx_.shared_view_deg = options_.shared_view_deg;
@@ -100,6 +110,8 @@ void Recorder::mapping_loop() {
 
 void Recorder::map_keyframe(data::KeyframeId id) {
     mapper_.process(id);
+    if (options_.merge_segments)
+        merge_segments(id);
     if (!options_.loop_closing)
         return;
     const auto found = loop_closer_.detect(id);
@@ -112,6 +124,67 @@ void Recorder::map_keyframe(data::KeyframeId id) {
     }
 }
 
+void Recorder::merge_segments(data::KeyframeId id) {
+    std::set<int> abandoned;
+    {
+        std::lock_guard pause(tracking_mutex_);
+        abandoned = tracker_.abandoned_segments();
+    }
+    const auto found = merger_.detect(id, abandoned);
+    if (!found)
+        return;
+    std::lock_guard pause(tracking_mutex_);  // between two frames
+    const auto merged = merger_.merge(*found);
+    if (!merged)
+        return;
+    tracker_.segment_merged(merged->from_segment, merged->into_segment, merged->correction);
+    // Frames tracked in the moved segment: their poses relative to its keyframes take its new scale.
+    for (FrameRecord& f : frames_) {
+        if (f.segment != merged->from_segment)
+            continue;
+        f.segment = merged->into_segment;
+        f.camera_from_reference.translation() *= merged->correction.scale;
+        f.world_to_camera = carried_world_to_camera(f.world_to_camera, merged->correction);
+    }
+    merges_.fetch_add(1);
+}
+
+void Recorder::keep_one_segment() {
+    std::map<int, std::size_t> sizes;
+    for (data::KeyframeId id : map_.keyframes_in_order())
+        ++sizes[map_.keyframe(id)->segment()];
+    const std::set<int>& abandoned = tracker_.abandoned_segments();
+    int kept = -1;
+    std::size_t most = 0;
+    for (const auto& [segment, n] : sizes) {
+        if (!abandoned.count(segment) && n > most) {
+            most = n;
+            kept = segment;
+        }
+    }
+    segments_.abandoned = static_cast<int>(abandoned.size());
+    for (const auto& [segment, n] : sizes) {
+        if (segment == kept)
+            continue;
+        if (!abandoned.count(segment))
+            ++segments_.dropped;
+        map_.erase_segment(segment);
+    }
+    for (FrameRecord& f : frames_) {
+        if (f.state != TrackingState::ok || f.segment == kept)
+            continue;
+        const bool young = abandoned.count(f.segment) > 0;
+        f.state = TrackingState::lost;
+        f.note =
+            young ? "its young map failed and was dropped" : "its map segment was never joined to the route";
+        f.sightings.clear();
+        if (!young)
+            ++segments_.frames_dropped;
+    }
+    segments_.started = tracker_.segments_started();
+    segments_.merged = merges_.load();
+}
+
 void Recorder::finish() {
     if (!options_.sequential) {
         while (queued() > 0 || busy_.load())
@@ -119,6 +192,7 @@ void Recorder::finish() {
     }
     {
         auto lock = map_.lock();
+        keep_one_segment();
         mapper_.release_views();
         // One Ceres thread: on the 810-frame route's final map two threads took 6.0-6.1 s
         // against 4.9-5.0 s for one (2 runs each, same map).
@@ -181,6 +255,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.inliers = r.inliers;
     rec.note = r.note;
     rec.keyframe = r.keyframe;
+    rec.segment = tracker_.segment();
     if (!r.keyframe && options_.refine_frame_poses)
         rec.sightings = std::move(r.sightings);  // 24 bytes per matched point, until finish()
     if (r.state == TrackingState::ok) {
@@ -193,7 +268,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
     rec.track_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     frames_.push_back(rec);
-    tracking.unlock();
+    // Under the tracking lock still: a merge (mapping thread) rescales the frames of a segment.
     for (const auto& b : r.backfilled) {
         for (FrameRecord& f : frames_) {
             if (f.index != b.index)
@@ -203,8 +278,10 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
             f.camera_from_reference = b.camera_from_reference;
             f.note = "localized after initialization";
             f.backfilled = true;
+            f.segment = rec.segment;
         }
     }
+    tracking.unlock();
     for (data::KeyframeId id : pending_)
         map_keyframe(id);
     pending_.clear();

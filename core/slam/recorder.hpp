@@ -24,6 +24,7 @@
 #include "core/slam/frame_slack.hpp"
 #include "core/slam/local_mapper.hpp"
 #include "core/slam/loop_closer.hpp"
+#include "core/slam/map_merger.hpp"
 #include "core/slam/slam_context.hpp"
 #include "core/slam/tracker.hpp"
 
@@ -86,6 +87,20 @@ struct RecorderOptions {
     // When the recording ends, each tracked frame's pose is solved again against the final map
     // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
     bool refine_frame_poses = true;
+    // Lost for good, the recording goes on in a new map segment, joined to the earlier ones when
+    // their places are seen again (TrackerOptions::new_segment_after_frames, MapMerger).
+    bool new_segments = true;
+    bool merge_segments = true;
+};
+
+// What became of the recording's map segments (valid after finish()).
+struct SegmentReport {
+    int started = 1;    // segments initialized (the first included)
+    int merged = 0;     // joined to an earlier one
+    int abandoned = 0;  // failed young: lost within their first keyframes
+    // Never joined: the map keeps the largest segment; the frames of the others lose their pose.
+    int dropped = 0;
+    std::size_t frames_dropped = 0;
 };
 
 struct FrameRecord {
@@ -104,6 +119,7 @@ struct FrameRecord {
     double track_ms = 0;    // extraction + tracking (mapping excluded)
     bool keyframe = false;  // the frame became a keyframe (its pose is the keyframe's)
     bool refined = false;   // its pose was solved again against the final map (finish())
+    int segment = 0;        // the map segment it was tracked in (Keyframe::segment)
     // Kept for the refinement until finish(), then dropped.
     std::vector<PointSighting> sightings;
 };
@@ -127,6 +143,8 @@ class Recorder {
     // Frames whose pose was solved again against the final map (valid after finish()).
     std::size_t refined_frames() const;
     int loops() const { return loops_.load(); }
+    int merges() const { return merges_.load(); }
+    const SegmentReport& segments() const { return segments_; }
     // What the final adjustment chose (valid after finish()).
     const FinalAdjustment& final_adjustment() const { return final_adjustment_; }
     const SlamContext& context() const { return ctx_; }
@@ -139,8 +157,10 @@ class Recorder {
     void mapping_loop();
     void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
     std::size_t queued() const;
-    bool accepts_keyframe() const;  // whether mapping can take a keyframe now
-    void refine_frame_poses();      // finish(), with the map lock held
+    bool accepts_keyframe() const;             // whether mapping can take a keyframe now
+    void refine_frame_poses();                 // finish(), with the map lock held
+    void merge_segments(data::KeyframeId id);  // mapping, after the keyframe is mapped
+    void keep_one_segment();                   // finish(): the segments never joined are dropped
 
     SlamContext ctx_;
     RecorderOptions options_;
@@ -150,11 +170,14 @@ class Recorder {
     feature::OrbExtractor init_extractor_;  // twice the features, until the map exists (as ORB-SLAM)
     LocalMapper mapper_;
     LoopCloser loop_closer_;
+    MapMerger merger_;
     Tracker tracker_;
     // Held while a frame is tracked; a loop correction takes it, so that keyframes move between two
     // frames and the tracker is re-anchored before the next.
     std::mutex tracking_mutex_;
     std::atomic<int> loops_{0};
+    std::atomic<int> merges_{0};
+    SegmentReport segments_;
     std::vector<FrameRecord> frames_;
     std::vector<data::KeyframeId> pending_;  // sequential mode: mapped after the frame is timed
     std::uint64_t next_index_ = 0;

@@ -16,8 +16,11 @@
 namespace blindnav::slam {
 namespace {
 
-constexpr int kInitWindow = 100;        // pixels, initialization search window
-constexpr int kInitMaxWaitFrames = 40;  // a reference older than this is replaced
+constexpr int kInitWindow = 100;  // pixels, initialization search window
+// Frames kept for backfilling while the reference waits for parallax (a helper standing still
+// keeps it): the older ones are left without a pose rather than held without bound (about
+// 0.1 MB each).
+constexpr std::size_t kInitMaxBackfill = 300;
 
 }  // namespace
 
@@ -43,9 +46,39 @@ Tracker::Tracker(const SlamContext& context, data::Map& map,
       interrupt_mapping_(std::move(interrupt_mapping)),
       options_(options) {}
 
+bool Tracker::has_live_map() const {
+    for (data::KeyframeId id : map_.keyframes_in_order()) {
+        if (!abandoned_.count(map_.keyframe(id)->segment()))
+            return true;
+    }
+    return false;
+}
+
+void Tracker::start_over(bool abandon_current) {
+    if (abandon_current)
+        abandoned_.insert(segment_);
+    segment_ = next_segment_++;
+    state_ = TrackingState::initializing;
+    init_reference_.reset();
+    init_frames_.clear();
+    velocity_.reset();
+    reference_kf_ = data::kNone;
+    last_inliers_ = 0;
+    frames_lost_ = 0;
+}
+
 TrackResult Tracker::track(Frame frame) {
+    bool relocalizing_while_initializing = false;
     if (state_ == TrackingState::initializing) {
-        return initialize(frame);
+        bool live = false;
+        {
+            auto lock = map_.lock();
+            live = has_live_map();
+        }
+        if (!live)
+            return initialize(frame);
+        // A new segment is on its way, but the map so far is still the better place to be.
+        relocalizing_while_initializing = true;
     }
     TrackResult r;
     bool ok = false, sudden_drop = false;
@@ -56,14 +89,30 @@ TrackResult Tracker::track(Frame frame) {
             ok = (velocity_ && track_with_motion_model(frame)) || track_reference_keyframe(frame);
         } else {
             ok = relocalize(frame);
+            if (ok)
+                last_relocalized_ = frame.index;
         }
+        // For a second after a relocalization the pose must rest on more points (as ORB-SLAM):
+        // after a 2 s blackout a pose 1.4 m short of the truth, found on far facades, was tracked
+        // on 30-40 points and took the map with it.
+        const bool recently_relocalized =
+            last_relocalized_ &&
+            frame.index <
+                *last_relocalized_ + static_cast<std::uint64_t>(options_.max_frames_between_keyframes);
         if (ok) {
             r.inliers = track_local_map(frame);
-            ok = r.inliers >= options_.min_inliers;
+            ok = r.inliers >=
+                 (recently_relocalized ? options_.min_inliers_after_relocalization : options_.min_inliers);
             sudden_drop = ok && was_tracking && r.inliers < options_.sudden_drop_below &&
                           r.inliers < options_.sudden_drop_share * last_inliers_;
             ok = ok && !sudden_drop;
         }
+    }
+    if (!ok && relocalizing_while_initializing) {
+        TrackResult init = initialize(frame);
+        if (init.state != TrackingState::ok)
+            init.note = "lost; starting a new map segment: " + init.note;
+        return init;
     }
     if (!ok) {
         ++frames_lost_;
@@ -74,12 +123,40 @@ TrackResult Tracker::track(Frame frame) {
                                    std::to_string(last_inliers_) + "): turning too fast?"
                              : "too few map points matched";
         last_inliers_ = 0;
+        std::size_t segment_keyframes = 0;
+        {
+            auto lock = map_.lock();
+            segment_keyframes = map_.keyframes_in_order(segment_).size();
+        }
+        if (segment_keyframes < options_.young_segment_keyframes) {
+            r.note += "; the young map failed (" + std::to_string(segment_keyframes) +
+                      " keyframes): initializing again";
+            start_over(true);
+        } else if (options_.new_segment_after_frames > 0 &&
+                   frames_lost_ >= options_.new_segment_after_frames) {
+            r.note += "; lost for " + std::to_string(frames_lost_) + " frames: starting a new map segment";
+            start_over(false);
+        }
         return r;
+    }
+    if (relocalizing_while_initializing) {
+        // Back in the map: the new segment's initialization is given up.
+        init_reference_.reset();
+        init_frames_.clear();
+        r.note = "relocalized in the map";
     }
     last_inliers_ = r.inliers;
     frames_lost_ = 0;
+    // The last frame before a relocalization may be seconds old: its motion to this one is no
+    // frame's velocity (after a 2 s blackout it put the next frame 1.9 m ahead, where a wrong pose
+    // was tracked on far points). The next frame is looked for where this one is, from this
+    // one's matches: matching it against the relocalization's keyframe, metres back, instead
+    // tracked two frames 2 m ahead on a foreign walk.
+    if (state_ == TrackingState::ok)
+        velocity_ = frame.world_to_camera * last_.world_to_camera.inverse();
+    else
+        velocity_ = Eigen::Isometry3d::Identity();
     state_ = TrackingState::ok;
-    velocity_ = frame.world_to_camera * last_.world_to_camera.inverse();
     bool make_kf = false;
     {
         auto lock = map_.lock();
@@ -98,7 +175,7 @@ TrackResult Tracker::track(Frame frame) {
         auto lock = map_.lock();
         // The reference may have been culled by local mapping.
         if (map_.keyframe(reference_kf_) == nullptr) {
-            const auto order = map_.keyframes_in_order();
+            const auto order = map_.keyframes_in_order(segment_);
             reference_kf_ = order.empty() ? data::kNone : order.back();
         }
         r.reference = reference_kf_;
@@ -108,6 +185,14 @@ TrackResult Tracker::track(Frame frame) {
     }
     r.state = TrackingState::ok;
     r.sightings = sightings_of(frame);
+    if (last_relocalized_ && frame.index < *last_relocalized_ + options_.confirm_relocalization_frames) {
+        // Tracked, but not given: a relocalized pose found on far points can be a metre short along
+        // the view and takes a few frames of tracking to settle (after a 2 s blackout on a foreign
+        // walk, 1 m off, then 0.9, 0.5 and 0.2 m in the next three frames).
+        r.state = TrackingState::lost;
+        r.note = "relocalized; confirming the pose";
+        r.sightings.clear();
+    }
     last_ = std::move(frame);
     last_.pyramid.reset();  // shallow: stale once the next frame is extracted
     return r;
@@ -120,7 +205,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         r.note = "too few features (" + std::to_string(frame.features.size()) + ")";
         return r;
     }
-    if (!init_reference_ || frame.index - init_reference_->index > kInitMaxWaitFrames) {
+    if (!init_reference_) {
         init_reference_ = frame;
         init_reference_->pyramid = kept_pyramid(frame);
         init_search_centres_ = frame.features.undistorted;
@@ -128,8 +213,9 @@ TrackResult Tracker::initialize(Frame& frame) {
         r.note = "waiting for movement";
         return r;
     }
-    const std::vector<int> m12 = match::match_in_window(init_reference_->features, frame.features, frame.grid,
-                                                        init_search_centres_, kInitWindow);
+    const std::vector<int> m12 =
+        match::match_in_window(init_reference_->features, frame.features, frame.grid, init_search_centres_,
+                               kInitWindow, 0.9, static_cast<int>(ctx_.level_scales.size()) - 1);
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
         init_reference_ = frame;
@@ -148,6 +234,8 @@ TrackResult Tracker::initialize(Frame& frame) {
         solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
     if (!tv) {
         r.note = why;
+        if (init_frames_.size() >= kInitMaxBackfill)
+            init_frames_.erase(init_frames_.begin());
         init_frames_.push_back(frame);
         init_frames_.back().pyramid.reset();
         return r;
@@ -155,7 +243,7 @@ TrackResult Tracker::initialize(Frame& frame) {
     std::optional<InitialMap> initial;
     {
         auto lock = map_.lock();
-        initial = create_initial_map(ctx_, map_, *init_reference_, frame, *tv, &why);
+        initial = create_initial_map(ctx_, map_, *init_reference_, frame, *tv, segment_, &why);
         if (!initial) {
             r.note = why;
             init_reference_.reset();
@@ -249,14 +337,20 @@ bool Tracker::track_reference_keyframe(Frame& frame) {
 bool Tracker::relocalize(Frame& frame) {
     // Candidates: the most recent keyframes, then every fifth older one (place recognition by
     // brute-force matching; a bag-of-words index replaces this for large maps).
-    const auto order = map_.keyframes_in_order();
+    std::vector<data::KeyframeId> order;
+    for (data::KeyframeId id : map_.keyframes_in_order()) {
+        if (!abandoned_.count(map_.keyframe(id)->segment()))
+            order.push_back(id);
+    }
     std::vector<data::KeyframeId> candidates;
     for (std::size_t k = order.size(); k-- > 0;) {
         if (order.size() - k <= 10 || k % 5 == 0)
             candidates.push_back(order[k]);
     }
-    if (const auto found = relocalize_against(ctx_, map_, frame, candidates, 30)) {
+    if (const auto found =
+            relocalize_against(ctx_, map_, frame, candidates, options_.min_inliers_after_relocalization)) {
         reference_kf_ = *found;
+        segment_ = map_.keyframe(*found)->segment();  // maybe an earlier segment
         return true;
     }
     return false;
@@ -282,6 +376,8 @@ TrackerOptions TrackerOptions::for_frame_rate(double fps) {
     TrackerOptions o;
     o.max_frames_between_keyframes = std::max(1, static_cast<int>(std::lround(1.0 * fps)));
     o.min_frames_between_keyframes = std::max(1, static_cast<int>(std::lround(0.1 * fps)));
+    o.new_segment_after_frames = std::max(1, static_cast<int>(std::lround(1.0 * fps)));
+    o.confirm_relocalization_frames = static_cast<std::uint64_t>(std::max(1L, std::lround(0.2 * fps)));
     return o;
 }
 
@@ -289,7 +385,13 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
     const data::Keyframe* ref = map_.keyframe(reference_kf_);
     if (ref == nullptr)
         return true;
-    const int min_obs = map_.keyframe_count() <= 2 ? 2 : 3;
+    // No keyframe from a pose just relocalized: let tracking confirm it first (as ORB-SLAM).
+    const auto spacing = static_cast<std::uint64_t>(options_.max_frames_between_keyframes);
+    if (last_relocalized_ && frame.index < *last_relocalized_ + spacing &&
+        map_.keyframes_in_order(segment_).size() > spacing)
+        return false;
+    // A young segment's points have two observations at first, whatever the rest of the map holds.
+    const int min_obs = map_.keyframes_in_order(segment_).size() <= 2 ? 2 : 3;
     int ref_tracked = 0;
     for (data::PointId id : ref->points()) {
         // Provisional points are not tracked (LocalMapper::process): not counted against the frame.
@@ -312,6 +414,7 @@ bool Tracker::need_keyframe(const Frame& frame, int inliers) const {
 data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
     data::Keyframe& kf = map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera,
                                            ctx_.width, ctx_.height);
+    kf.set_segment(segment_);
     kf.set_pyramid(kept_pyramid(frame));
     for (std::size_t i = 0; i < frame.points.size(); ++i) {
         if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr)
@@ -329,6 +432,15 @@ void Tracker::map_corrected(const std::map<data::KeyframeId, Eigen::Isometry3d>&
     if (old == old_poses.end() || ref == nullptr)
         return;
     last_.world_to_camera = last_.world_to_camera * old->second.inverse() * ref->world_to_camera();
+}
+
+void Tracker::segment_merged(int from, int into, const Sim3& s) {
+    if (segment_ != from)
+        return;
+    segment_ = into;
+    last_.world_to_camera = carried_world_to_camera(last_.world_to_camera, s);
+    if (velocity_)
+        velocity_->translation() *= s.scale;
 }
 
 }  // namespace blindnav::slam

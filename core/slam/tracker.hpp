@@ -1,13 +1,16 @@
 #pragma once
 // Frame-to-map tracking, ORB-SLAM's way: a constant-velocity prediction matched against the last
 // frame, falling back to the reference keyframe, then refined against the local map with a robust
-// pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost.
+// pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost, and
+// when that fails for a second starts a new map segment (TrackerOptions::new_segment_after_frames).
 
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
+#include "core/common/sim3.hpp"
 #include "core/data/map.hpp"
 #include "core/slam/frame.hpp"
 #include "core/slam/frame_refinement.hpp"
@@ -44,11 +47,24 @@ struct TrackerOptions {
     // 3 frames apart the map had 50 keyframes and an ATE of 0.336 m, at 1 frame 125 and 0.283 m.
     static TrackerOptions for_frame_rate(double fps);
     int min_inliers = 30;
+    int min_inliers_after_relocalization = 50;  // for the first max_frames_between_keyframes
+    // The frames from a relocalization on (it included) are tracked but reported lost, with no
+    // pose, until its pose has settled: 0.2 s (for_frame_rate).
+    std::uint64_t confirm_relocalization_frames = 6;
     // A frame keeping less than this share of the last frame's map matches (and fewer than
     // sudden_drop_below) is lost, not tracked: a fast head turn leaves the motion model a few
     // dozen chance matches that agree with the old pose (measured: 59 against several hundred, 25 deg off).
     double sudden_drop_share = 0.25;
     int sudden_drop_below = 150;
+    // Lost this many frames in a row (1 s at the camera's rate: for_frame_rate), a recording starts
+    // a new map segment from a fresh initialization and keeps mapping the walk; MapMerger joins it
+    // to the earlier ones when it sees their places. Relocalization in the map is tried on every
+    // frame meanwhile, and while the new segment initializes. 0: never (stay lost).
+    int new_segment_after_frames = 30;
+    // A segment lost before it has this many keyframes failed young (a map initialized on a bad
+    // pair, or a view that changed at once): it is abandoned and initialization starts again at
+    // once, as ORB-SLAM3 resets a map lost with few keyframes.
+    std::size_t young_segment_keyframes = 6;
 };
 
 class Tracker {
@@ -61,12 +77,22 @@ class Tracker {
 
     TrackResult track(Frame frame);
     TrackingState state() const { return state_; }
+    // The segment new keyframes go to, and the segments given up as failed young (their keyframes
+    // stay in the map until the recording ends, unused).
+    int segment() const { return segment_; }
+    const std::set<int>& abandoned_segments() const { return abandoned_; }
+    int segments_started() const { return next_segment_; }  // numbered from 0
+    // Segment `from` was carried into segment `into` by `s` (MapMerger): what the tracker holds in
+    // the old coordinates follows. Call with tracking paused.
+    void segment_merged(int from, int into, const Sim3& s);
     // Keyframes moved (loop closing); `old_poses` are their world-to-camera poses before. The last
     // frame's pose is carried along with its reference keyframe.
     void map_corrected(const std::map<data::KeyframeId, Eigen::Isometry3d>& old_poses);
 
   private:
     TrackResult initialize(Frame& frame);
+    void start_over(bool abandon_current);  // a new segment from a fresh initialization
+    bool has_live_map() const;
     void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second,
                   std::uint64_t second_index);
     bool track_with_motion_model(Frame& frame);
@@ -94,6 +120,9 @@ class Tracker {
     std::uint64_t last_keyframe_frame_ = 0;
     int last_inliers_ = 0;  // of the last tracked frame
     int frames_lost_ = 0;
+    std::optional<std::uint64_t> last_relocalized_;  // frame index
+    int segment_ = 0, next_segment_ = 1;
+    std::set<int> abandoned_;
 };
 
 }  // namespace blindnav::slam

@@ -59,7 +59,7 @@ struct Candidate {
     double parallax_deg = 0;
 };
 
-// Triangulates the inlier pairs for one relative pose; keeps what passes the checks.
+// Triangulates the pairs for one relative pose; keeps what passes the checks.
 Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3d& r,
                           const Eigen::Vector3d& t, const std::vector<std::pair<int, int>>& pairs,
                           const feature::Features& f1, const feature::Features& f2) {
@@ -92,7 +92,35 @@ Candidate triangulate_all(const camera::PinholeCamera& cam, const Eigen::Matrix3
     return c;
 }
 
+Eigen::Vector3d bearing(const camera::PinholeCamera& cam, const Eigen::Vector2d& px) {
+    return Eigen::Vector3d((px.x() - cam.cx()) / cam.fx(), (px.y() - cam.cy()) / cam.fy(), 1).normalized();
+}
+
 }  // namespace
+
+double rotation_residual_px(const camera::PinholeCamera& cam, const std::vector<Eigen::Vector2d>& x1,
+                            const std::vector<Eigen::Vector2d>& x2) {
+    if (x1.size() < 3)
+        return 0;
+    // The rotation that best maps the bearings of image 1 onto those of image 2 (Kabsch).
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    std::vector<Eigen::Vector3d> b1, b2;
+    for (std::size_t k = 0; k < x1.size(); ++k) {
+        b1.push_back(bearing(cam, x1[k]));
+        b2.push_back(bearing(cam, x2[k]));
+        cov += b2.back() * b1.back().transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+    const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+    std::vector<double> residuals;
+    for (std::size_t k = 0; k < b1.size(); ++k)
+        residuals.push_back(std::acos(std::clamp((r * b1[k]).dot(b2[k]), -1.0, 1.0)));
+    std::nth_element(residuals.begin(), residuals.begin() + static_cast<long>(residuals.size() / 2),
+                     residuals.end());
+    return residuals[residuals.size() / 2] * 0.5 * (cam.fx() + cam.fy());
+}
 
 std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& cam,
                                                  const feature::Features& f1, const feature::Features& f2,
@@ -123,18 +151,60 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
     const double sf = fundamental_score(f.rows == 3 ? f : cv::Mat(), p1, p2);
     if (sh + sf <= 0)
         return fail("no model fits");
-    const bool use_h = sh / (sh + sf) > 0.45;
+    auto inliers_of = [&](const cv::Mat& mask) {
+        std::vector<std::pair<int, int>> out;
+        for (std::size_t k = 0; k < all.size() && !mask.empty(); ++k) {
+            if (mask.at<uchar>(static_cast<int>(k)))
+                out.push_back(all[k]);
+        }
+        return out;
+    };
+    const std::vector<std::pair<int, int>> inliers_h = inliers_of(mask_h);
+    const std::vector<std::pair<int, int>> inliers_f =
+        f.rows == 3 ? inliers_of(mask_f) : decltype(inliers_h){};
+    // The matches either model explains: the poses are judged on them all (a homography's pose
+    // triangulates the points off its plane too).
+    std::vector<std::pair<int, int>> inliers;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        if ((!mask_h.empty() && mask_h.at<uchar>(static_cast<int>(k))) ||
+            (f.rows == 3 && !mask_f.empty() && mask_f.at<uchar>(static_cast<int>(k))))
+            inliers.push_back(all[k]);
+    }
+    // How far the matches are from a pure rotation, whatever pose the models give: a homography
+    // of a camera that has barely moved decomposes into a confident but made-up translation (on a
+    // foreign walk: 4 cm forward decomposed as a step up, with 1.1 deg median "parallax").
+    std::vector<Eigen::Vector2d> x1, x2;
+    for (const auto& [i, j] : inliers) {
+        x1.push_back(f1.undistorted[static_cast<std::size_t>(i)]);
+        x2.push_back(f2.undistorted[static_cast<std::size_t>(j)]);
+    }
+    const double off_rotation_px = rotation_residual_px(cam, x1, x2);
+    const double min_off_rotation_px =
+        options.min_rotation_residual_deg * CV_PI / 180.0 * 0.5 * (cam.fx() + cam.fy());
+    if (off_rotation_px < min_off_rotation_px) {
+        return fail("not enough parallax (the view has only turned: " + std::to_string(off_rotation_px) +
+                    " px off a pure rotation): move, do not only turn");
+    }
+
+    // The model that explains the matches better by ORB-SLAM's scores (symmetric transfer errors
+    // with a robust cut): a plane seen head on scores both alike, where the fundamental matrix is
+    // degenerate (at a threshold of 0.5 a wall gave a pose 87 deg off), so the homography wins
+    // from 0.45. Counting the points each pose triangulates does not tell them apart: a
+    // homography's pose for a general scene triangulates nearly as many. A walk's first
+    // centimetres forward can choose the homography too, whose decomposition then makes up a
+    // step upwards: the pure-rotation test above refuses those. Another pose of the chosen
+    // model that explains nearly as many points makes the choice a guess, so wait for more motion.
+    const bool use_h = sh / (sh + sf) > 0.45 || f.rows != 3;
+    const std::string model = use_h ? "homography" : "fundamental";
 
     cv::Mat k_cv;
     cv::eigen2cv(cam.K(), k_cv);
-    const cv::Mat& mask = use_h ? mask_h : mask_f;
-    std::vector<std::pair<int, int>> inliers;
-    for (std::size_t k = 0; k < all.size(); ++k) {
-        if (mask.at<uchar>(static_cast<int>(k)))
-            inliers.push_back(all[k]);
-    }
     std::vector<Candidate> candidates;
-    if (use_h) {
+    auto add = [&](const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+        if (t.norm() >= 1e-9)  // else a pure rotation
+            candidates.push_back(triangulate_all(cam, r, t, inliers, f1, f2));
+    };
+    if (use_h && !h.empty()) {
         std::vector<cv::Mat> rs, ts, ns;
         cv::decomposeHomographyMat(h, k_cv, rs, ts, ns);
         for (std::size_t s = 0; s < rs.size(); ++s) {
@@ -142,45 +212,43 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
             Eigen::Vector3d t;
             cv::cv2eigen(rs[s], r);
             cv::cv2eigen(ts[s], t);
-            if (t.norm() < 1e-9)
-                continue;  // a pure rotation
-            candidates.push_back(triangulate_all(cam, r, t, inliers, f1, f2));
+            add(r, t);
         }
-    } else {
+    }
+    if (!use_h && inliers_f.size() >= 8) {
         std::vector<cv::Point2f> q1, q2;
-        for (const auto& [i, j] : inliers) {
+        for (const auto& [i, j] : inliers_f) {
             q1.emplace_back(static_cast<float>(f1.undistorted[static_cast<std::size_t>(i)].x()),
                             static_cast<float>(f1.undistorted[static_cast<std::size_t>(i)].y()));
             q2.emplace_back(static_cast<float>(f2.undistorted[static_cast<std::size_t>(j)].x()),
                             static_cast<float>(f2.undistorted[static_cast<std::size_t>(j)].y()));
         }
-        cv::Mat r_cv, t_cv;
-        // The fundamental matrix chose the model; the pose comes from the calibrated five-point
-        // essential matrix on its inliers, which is far better conditioned than K^T F K
-        // (measured: 9.5 deg translation direction error from K^T F K at 0.5 px noise).
-        const cv::Mat e =
-            q1.size() >= 8 ? cv::findEssentialMat(q1, q2, k_cv, cv::RANSAC, 0.999, 1.0) : cv::Mat();
+        // The pose comes from the calibrated five-point essential matrix on the fundamental
+        // matrix's inliers, which is far better conditioned than K^T F K (measured: 9.5 deg
+        // translation direction error from K^T F K at 0.5 px noise).
+        const cv::Mat e = cv::findEssentialMat(q1, q2, k_cv, cv::RANSAC, 0.999, 1.0);
         if (e.rows == 3 && e.cols == 3) {
+            cv::Mat r_cv, t_cv;
             cv::recoverPose(e, q1, q2, k_cv, r_cv, t_cv);
             Eigen::Matrix3d r;
             Eigen::Vector3d t;
             cv::cv2eigen(r_cv, r);
             cv::cv2eigen(t_cv, t);
-            candidates.push_back(triangulate_all(cam, r, t, inliers, f1, f2));
+            add(r, t);
         }
     }
     if (candidates.empty())
-        return fail("no pose from the " + std::string(use_h ? "homography" : "fundamental matrix"));
+        return fail("no pose from the " + model + (use_h ? "" : " matrix"));
     std::sort(candidates.begin(), candidates.end(),
               [](const Candidate& a, const Candidate& b) { return a.points.size() > b.points.size(); });
     const Candidate& best = candidates.front();
-    if (candidates.size() > 1 && candidates[1].points.size() > 0.75 * best.points.size()) {
-        return fail("ambiguous homography decomposition");
-    }
+    if (candidates.size() > 1 && candidates[1].points.size() > 0.75 * best.points.size())
+        return fail("ambiguous " + model + " decomposition (" + std::to_string(best.points.size()) + " and " +
+                    std::to_string(candidates[1].points.size()) + " points)");
     if (static_cast<int>(best.points.size()) < options.min_triangulated) {
         return fail("only " + std::to_string(best.points.size()) + " points triangulated");
     }
-    if (best.points.size() < 0.7 * inliers.size())
+    if (best.points.size() < 0.7 * (use_h ? inliers_h.size() : inliers_f.size()))
         return fail("too few inliers triangulate");
     if (best.parallax_deg < options.min_parallax_deg) {
         return fail("not enough parallax (" + std::to_string(best.parallax_deg) + " deg, " +

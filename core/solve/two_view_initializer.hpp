@@ -2,8 +2,9 @@
 // Monocular initialization from two frames, as ORB-SLAM does it: fit a homography (planar scene or
 // pure rotation) and a fundamental matrix (general scene) in parallel, pick the model that explains
 // the matches better, recover the relative pose from it, triangulate, and accept only with enough
-// well-triangulated points and enough parallax. A pure rotation has no parallax and is refused:
-// the caller waits for the walker to move.
+// well-triangulated points and enough parallax. A pure rotation has no parallax and is refused,
+// and so is a pair whose matches a pure rotation nearly explains, whatever pose a model's
+// decomposition makes up for it (rotation_residual_px): the caller waits for the walker to move.
 
 #include <optional>
 #include <string>
@@ -29,7 +30,16 @@ struct TwoViewOptions {
     int min_matches = 100;
     int min_triangulated = 50;
     double min_parallax_deg = 1.0;
+    // The matches' median distance from the best pure rotation between the views (degrees): below
+    // it the translation cannot be told, whichever model fits. A walker standing still shows
+    // 0.06-0.09 deg (head sway and matching noise, on four foreign walks).
+    double min_rotation_residual_deg = 0.2;
 };
+
+// The median distance (pixels, at the camera's focal length) of x2 from x1 carried by the pure
+// rotation that best explains all pairs: how much the camera's move, not its turn, shows.
+double rotation_residual_px(const camera::PinholeCamera& camera, const std::vector<Eigen::Vector2d>& x1,
+                            const std::vector<Eigen::Vector2d>& x2);
 
 // `camera` is the ideal pinhole; `matches12[i]` is the feature of image 2 matched to feature i of
 // image 1, or -1. On failure returns nothing and says why in `reason`.

@@ -45,3 +45,5 @@ blindnav_test(test_linked_libraries integration SOURCES test_linked_libraries.cp
 target_compile_definitions(test_linked_libraries PRIVATE BLINDNAV_EXE="$<TARGET_FILE:blindnav>"
                            BLINDNAVD_EXE="$<TARGET_FILE:blindnavd>")
 add_dependencies(test_linked_libraries blindnav blindnavd)
+blindnav_test(test_slam_recovery integration SOURCES test_slam_recovery.cpp
+              LIBS blindnav_slam blindnav_eval blindnav_io blindnav_camera)

@@ -8,6 +8,7 @@ blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene
               LIBS blindnav_sim opencv_imgproc opencv_calib3d opencv_features2d)
 blindnav_test(test_point_appearance unit SOURCES test_point_appearance.cpp LIBS blindnav_data)
 blindnav_test(test_retired_keyframes unit SOURCES test_retired_keyframes.cpp LIBS blindnav_data)
+blindnav_test(test_map_segments unit SOURCES test_map_segments.cpp LIBS blindnav_data)
 blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixture.cpp LIBS blindnav_mapfile ZLIB::ZLIB)
 blindnav_test(test_slam_geometry unit SOURCES test_slam_geometry.cpp LIBS blindnav_solve blindnav_optimize)
 # The reprojection cost is a Ceres cost function: its test evaluates it next to Ceres autodiff.

@@ -155,6 +155,45 @@ TEST(TwoView, RefusesAPureRotation) {
     EXPECT_FALSE(reason.empty());
 }
 
+TEST(TwoView, RotationResidualIsZeroForATurnAndGrowsWithAStep) {
+    const std::vector<Eigen::Vector3d> pts = cloud(400, 7);
+    auto residual = [&](const Eigen::Isometry3d& t2) {
+        const TwoViews v = make_two_views(pts, t2, 0.0, 8);
+        std::vector<Eigen::Vector2d> x1, x2;
+        for (std::size_t i = 0; i < v.matches.size(); ++i) {
+            x1.push_back(v.f1.undistorted[i]);
+            x2.push_back(v.f2.undistorted[static_cast<std::size_t>(v.matches[i])]);
+        }
+        return solve::rotation_residual_px(kCamera, x1, x2);
+    };
+    EXPECT_LT(residual(pose(8, {0, 0, 0})), 1e-6);  // any turn is a rotation
+    const double small = residual(pose(2, {0, 0, 0.05}));
+    const double large = residual(pose(2, {0, 0, 0.5}));
+    EXPECT_GT(small, 0.05);
+    EXPECT_GT(large, 5 * small);  // about linear in the step for points this far
+}
+
+// A walker's first centimetres forward, turning a little: the translation is not yet observable
+// and must be refused, whatever a model's decomposition makes of it; half a metre on it is
+// recovered, pointing forward. (On a foreign walk 4 cm forward was taken for a step upwards.)
+TEST(TwoView, RefusesATinyStepAndRecoversTheWalkFromIt) {
+    const std::vector<Eigen::Vector3d> pts = cloud(600, 9);
+    std::string reason;
+    const TwoViews tiny = make_two_views(pts, pose(0.5, {0, 0, 0.02}), 0.5, 10);
+    EXPECT_FALSE(
+        solve::initialize_two_view(kCamera, tiny.f1, tiny.f2, tiny.matches, {}, &reason).has_value());
+    EXPECT_NE(reason.find("parallax"), std::string::npos) << reason;
+
+    const Eigen::Isometry3d t2 = pose(1.5, {0.02, 0, 0.5});
+    const TwoViews walk = make_two_views(pts, t2, 0.5, 11);
+    const auto r = solve::initialize_two_view(kCamera, walk.f1, walk.f2, walk.matches, {}, &reason);
+    ASSERT_TRUE(r.has_value()) << reason;
+    const double angle =
+        std::acos(r->camera2_from_camera1.translation().normalized().dot(t2.translation().normalized()));
+    EXPECT_LT(angle * 180 / M_PI, 5.0);
+    EXPECT_LT(rotation_error_deg(r->camera2_from_camera1.linear(), t2.linear()), 0.5);
+}
+
 TEST(PoseOptimizer, ConvergesFromAPerturbedPoseAndFlagsOutliers) {
     const Eigen::Isometry3d truth = pose(10, {0.5, -0.1, 1.0});
     const auto pts = cloud(400, 9);

@@ -7,7 +7,8 @@
 namespace blindnav::cli {
 
 void add_eval_command(CLI::App& app);
-void add_eval_routes(CLI::App* eval);  // `eval routes`, under the eval command
+void add_eval_routes(CLI::App* eval);     // `eval routes`, under the eval command
+void add_eval_sequences(CLI::App* eval);  // `eval sequences`, under the eval command
 void add_sim_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_verify_command(CLI::App& app);

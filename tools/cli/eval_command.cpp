@@ -109,6 +109,7 @@ void add_eval_command(CLI::App& app) {
         ->check(CLI::IsMember({"f", "m"}));
     rpe->callback([rargs] { run_rpe(*rargs); });
     add_eval_routes(eval);
+    add_eval_sequences(eval);
 }
 
 }  // namespace blindnav::cli

@@ -59,7 +59,7 @@ void run(const RecordArgs& a) {
     std::size_t frames = 0;
     slam::TrackingState last_state = slam::TrackingState::initializing;
     std::string last_note;
-    int loops_said = 0;
+    int loops_said = 0, merges_said = 0;
     std::optional<double> first_t;
     double most_late_ms = 0;  // --real-time: the latest a frame was taken after its time
     while (auto img = seq->next()) {
@@ -84,6 +84,11 @@ void run(const RecordArgs& a) {
         }
         const slam::FrameRecord& r = recorder.process(img->grey, Timestamp::from_seconds(img->t));
         ++frames;
+        if (recorder.merges() > merges_said) {
+            merges_said = recorder.merges();
+            std::cerr << "record: frame " << r.index
+                      << ": map segments joined (the new segment saw a place the route had mapped)\n";
+        }
         if (recorder.loops() > loops_said) {
             loops_said = recorder.loops();
             std::cerr << "record: frame " << r.index
@@ -108,6 +113,11 @@ void run(const RecordArgs& a) {
     std::cerr << "record: map adjusted and frames solved again in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - walked).count()
               << " s (the adjustment " << recorder.final_adjustment().seconds << " s)\n";
+    const slam::SegmentReport& segments = recorder.segments();
+    if (segments.dropped > 0)
+        std::cerr << "record: warning: " << segments.dropped
+                  << " map segment(s) never joined the route: " << segments.frames_dropped
+                  << " frames are left out of the map (the route has a gap there: record it again)\n";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!a.traj_out.empty())
         io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
@@ -129,6 +139,11 @@ void run(const RecordArgs& a) {
     j["keyframes"] = recorder.map().keyframe_count();
     j["map_points"] = recorder.map().point_count();
     j["loops"] = recorder.loops();
+    j["segments"] = {{"started", segments.started},
+                     {"merged", segments.merged},
+                     {"abandoned", segments.abandoned},
+                     {"dropped", segments.dropped},
+                     {"frames_dropped", segments.frames_dropped}};
     j["seconds"] = seconds;
     j["fps"] = frames / seconds;
     j["map_bytes"] = map_bytes;
