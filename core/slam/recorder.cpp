@@ -125,6 +125,14 @@ void Recorder::map_keyframe(data::KeyframeId id) {
 }
 
 void Recorder::merge_segments(data::KeyframeId id) {
+    {
+        // Most recordings have one segment: nothing to merge, and tracking is not paused to ask.
+        auto lock = map_.lock();
+        const auto order = map_.keyframes_in_order();
+        if (order.empty() ||
+            map_.keyframes_in_order(map_.keyframe(order.front())->segment()).size() == order.size())
+            return;
+    }
     std::set<int> abandoned;
     {
         std::lock_guard pause(tracking_mutex_);

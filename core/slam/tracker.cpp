@@ -347,8 +347,8 @@ bool Tracker::relocalize(Frame& frame) {
         if (order.size() - k <= 10 || k % 5 == 0)
             candidates.push_back(order[k]);
     }
-    if (const auto found =
-            relocalize_against(ctx_, map_, frame, candidates, options_.min_inliers_after_relocalization)) {
+    // PnP on 30 points; the local map must then give 50 (track()).
+    if (const auto found = relocalize_against(ctx_, map_, frame, candidates, options_.min_inliers)) {
         reference_kf_ = *found;
         segment_ = map_.keyframe(*found)->segment();  // maybe an earlier segment
         return true;

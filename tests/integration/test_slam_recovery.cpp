@@ -111,26 +111,42 @@ INSTANTIATE_TEST_SUITE_P(Walks, ForeignWalk,
                          ::testing::Values("outdoor_straight", "outdoor_zigzag", "outdoor_U",
                                            "indoor_square"));
 
-// A 4 s blackout on a straight walk: relocalization cannot find a place 5 m back, so a new
-// segment is started, and merged once its keyframes see what the route saw before. Without the
-// merge the segment would be dropped at the end (the frames after the blackout unposed).
-TEST(ForeignWalkBlackout, ANewSegmentIsMergedIntoTheRoute) {
+void expect_one_map(const Outcome& o, const char* what) {
+    std::cerr << what << ": " << o.posed << "/" << o.frames << " posed, segments started "
+              << o.segments.started << ", merged " << o.segments.merged << ", dropped " << o.segments.dropped
+              << ", ATE " << 100 * o.ate_share << " %\n";
+    EXPECT_EQ(o.dark_posed, 0u) << "a black frame got a pose";
+    EXPECT_EQ(o.segments.dropped, 0) << "part of the walk was left out of the map";
+    EXPECT_GE(static_cast<double>(o.posed), 0.95 * static_cast<double>(o.frames));
+    EXPECT_LE(o.ate_share, 0.003);
+}
+
+// A 2 s blackout half way round the square, across a corner: the view after it shares nothing
+// with the one before, so relocalization fails for a second and a new segment is started; it is
+// merged once its keyframes see a place the route mapped. Without the merge it would be dropped at
+// the end (the frames after the blackout unposed).
+TEST(ForeignWalkBlackout, ANewSegmentAfterACornerIsMergedIntoTheRoute) {
+    const auto dir = test::shared_path("data/foreign/indoor_square");
+    if (dir.empty())
+        GTEST_SKIP() << "../shared/data/foreign is absent: foreign-world check skipped";
+    const Walk w = load_walk(dir);
+    const std::size_t from = w.images.size() / 2, to = from + static_cast<std::size_t>(2 * w.settings.fps);
+    const Outcome o = record(w, from, to);
+    expect_one_map(o, "2 s blackout at a corner");
+    EXPECT_GE(o.segments.started, 2);
+    EXPECT_GE(o.segments.merged, 1);
+}
+
+// A 4 s blackout on a straight walk (5 m walked in the dark): the walk goes on in one map, by
+// relocalization or by a merge.
+TEST(ForeignWalkBlackout, AStraightWalkGoesOnInOneMapAfterFourSecondsDark) {
     const auto dir = test::shared_path("data/foreign/outdoor_straight");
     if (dir.empty())
         GTEST_SKIP() << "../shared/data/foreign is absent: foreign-world check skipped";
     const Walk w = load_walk(dir);
     const std::size_t from = w.images.size() * 3 / 10,
                       to = from + static_cast<std::size_t>(4 * w.settings.fps);
-    const Outcome o = record(w, from, to);
-    std::cerr << "4 s blackout: " << o.posed << "/" << o.frames << " posed, segments started "
-              << o.segments.started << ", merged " << o.segments.merged << ", dropped " << o.segments.dropped
-              << ", ATE " << 100 * o.ate_share << " %\n";
-    EXPECT_EQ(o.dark_posed, 0u);
-    EXPECT_GE(o.segments.started, 2);
-    EXPECT_GE(o.segments.merged, 1);
-    EXPECT_EQ(o.segments.dropped, 0);
-    EXPECT_GE(static_cast<double>(o.posed), 0.95 * static_cast<double>(o.frames));
-    EXPECT_LE(o.ate_share, 0.003);
+    expect_one_map(record(w, from, to), "4 s blackout on a straight walk");
 }
 
 }  // namespace

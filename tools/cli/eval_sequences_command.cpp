@@ -133,6 +133,14 @@ nlohmann::ordered_json record_once(const Sequence& s, int run, const EvalSequenc
         posed += ok ? 1 : 0;
     }
     std::sort(track_ms.begin(), track_ms.end());
+    // Each change of state with its reason, as `record` prints it: what a failed run needs said.
+    slam::TrackingState last = slam::TrackingState::initializing;
+    for (const slam::FrameRecord& f : recorder.frames()) {
+        if (f.state != last && !dark[f.index])
+            std::cerr << s.name << " run " << run << ": frame " << f.index << " " << slam::to_string(f.state)
+                      << (f.note.empty() ? "" : " (" + f.note + ")") << "\n";
+        last = f.state;
+    }
     io::Trajectory estimate;
     for (const auto& [stamp, pose] : recorder.trajectory())
         estimate.push_back({stamp.seconds(), pose});
