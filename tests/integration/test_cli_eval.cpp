@@ -254,6 +254,47 @@ TEST(CliEvalRoutes, TheFinalAdjustmentConvergesOnAHardWalk) {
     EXPECT_LT(run.at("ate_percent").get<double>(), 0.15);
 }
 
+// `eval sequences` on a rendered walk (a TUM folder with ground truth, as the foreign walks are),
+// with a 1 s blackout: the black frames are counted apart and none is posed, the rest is, the
+// length is the truth's, and the ATE share is the ATE over that length.
+TEST(CliEvalSequences, ReportsARecordedSequenceWithABlackout) {
+    test::TempDir dir;
+    const auto sim =
+        test::run_command(kExe + " sim --route straight --seed 2 --no-photos --pass record --out " +
+                          dir.path().string() + " 2>&1");
+    ASSERT_EQ(sim.exit_code, 0) << sim.out;
+    const std::string walk = (dir.path() / "record").string();
+    const auto r = test::run_command(kExe + " eval sequences " + walk +
+                                     " --sequential --blackout 1 --blackout-at 0.5 --runs 2 2>/dev/null");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    std::vector<nlohmann::json> runs;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+        if (!line.empty() && line.front() == '{')
+            runs.push_back(nlohmann::json::parse(line));
+    }
+    ASSERT_EQ(runs.size(), 2u) << r.out;
+    const io::Trajectory truth = io::read_trajectory(walk + "/groundtruth.txt");
+    double length = 0;
+    for (std::size_t i = 1; i < truth.size(); ++i)
+        length +=
+            (truth[i].camera_to_world.translation() - truth[i - 1].camera_to_world.translation()).norm();
+    for (const auto& j : runs) {
+        EXPECT_EQ(j.at("sequence"), "record");
+        EXPECT_NEAR(j.at("blackout").at("frames").get<double>(), 30, 1);  // 1 s at 30 fps
+        EXPECT_EQ(j.at("blackout").at("posed").get<int>(), 0);
+        EXPECT_EQ(j.at("frames").get<std::size_t>() + j.at("blackout").at("frames").get<std::size_t>(),
+                  truth.size());
+        EXPECT_GE(j.at("posed").get<double>(), 0.9 * j.at("frames").get<double>());
+        EXPECT_NEAR(j.at("length_m").get<double>(), length, 1e-6);
+        EXPECT_NEAR(j.at("ate_percent").get<double>(), 100 * j.at("ate_m").get<double>() / length, 1e-9);
+        EXPECT_LT(j.at("ate_percent").get<double>(), 0.3);
+        EXPECT_EQ(j.at("segments").at("dropped").get<int>(), 0);
+    }
+    // Sequential runs repeat exactly.
+    EXPECT_EQ(runs[0].at("ate_m"), runs[1].at("ate_m"));
+}
+
 TEST(CliEvalRoutes, AnUnknownRouteIsRefusedByName) {
     const auto r = test::run_command(kExe + " eval routes --routes straight,spiral --seeds 1", true);
     EXPECT_NE(r.exit_code, 0);
