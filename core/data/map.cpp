@@ -159,19 +159,29 @@ void Map::retire_keyframe(KeyframeId kf_id, KeyframeId anchor_id) {
     erase_keyframe(kf_id);
 }
 
-std::optional<Eigen::Isometry3d> Map::keyframe_pose(KeyframeId id) const {
+const Keyframe* Map::resolve_retired(KeyframeId id, Eigen::Isometry3d* camera_from_live) const {
     Eigen::Isometry3d camera_from_current = Eigen::Isometry3d::Identity();
     // Each step goes to a keyframe that existed when the last one was retired, so the chain ends;
     // the bound only guards against a broken table.
     for (std::size_t step = 0; step <= retired_.size(); ++step) {
-        if (const Keyframe* kf = keyframe(id))
-            return camera_from_current * kf->world_to_camera();
+        if (const Keyframe* kf = keyframe(id)) {
+            if (camera_from_live != nullptr)
+                *camera_from_live = camera_from_current;
+            return kf;
+        }
         const auto r = retired_.find(id);
         if (r == retired_.end())
-            return std::nullopt;
+            return nullptr;
         camera_from_current = camera_from_current * r->second.camera_from_anchor;
         id = r->second.anchor;
     }
+    return nullptr;
+}
+
+std::optional<Eigen::Isometry3d> Map::keyframe_pose(KeyframeId id) const {
+    Eigen::Isometry3d camera_from_live;
+    if (const Keyframe* kf = resolve_retired(id, &camera_from_live))
+        return camera_from_live * kf->world_to_camera();
     return std::nullopt;
 }
 
@@ -311,21 +321,11 @@ std::vector<KeyframeId> Map::keyframes_in_order(int segment) const {
 
 void Map::merge_segment(int from, int into, const Sim3& s) {
     const std::vector<KeyframeId> moving = keyframes_in_order(from);
-    // Retired keyframes whose chain ends in the moving segment: found before anything moves.
-    std::vector<KeyframeId> retired_here;
-    for (const auto& [id, r] : retired_) {
-        KeyframeId at = r.anchor;
-        for (std::size_t step = 0; step <= retired_.size() && keyframe(at) == nullptr; ++step) {
-            const auto next = retired_.find(at);
-            if (next == retired_.end())
-                break;
-            at = next->second.anchor;
-        }
-        if (const Keyframe* kf = keyframe(at); kf != nullptr && kf->segment() == from)
-            retired_here.push_back(id);
+    // Retired keyframes whose chain ends in the moving segment take its new scale.
+    for (auto& [id, r] : retired_) {
+        if (const Keyframe* kf = resolve_retired(id, nullptr); kf != nullptr && kf->segment() == from)
+            r.camera_from_anchor.translation() *= s.scale;
     }
-    for (KeyframeId id : retired_here)
-        retired_[id].camera_from_anchor.translation() *= s.scale;
     std::vector<PointId> points;
     for (KeyframeId id : moving) {
         for (PointId p : keyframe(id)->points()) {

@@ -97,6 +97,9 @@ class Map {
         Eigen::Isometry3d camera_from_anchor;
     };
     std::unordered_map<KeyframeId, Retired> retired_;
+    // The live keyframe a retired one's chain of anchors ends in (the keyframe itself when live),
+    // with the pose of `id`'s camera relative to it; null when the chain ends in an erased one.
+    const Keyframe* resolve_retired(KeyframeId id, Eigen::Isometry3d* camera_from_live) const;
     KeyframeId next_keyframe_ = 0;
     PointId next_point_ = 0;
 };

@@ -86,18 +86,14 @@ void keep_consistent_rotation(const feature::Features& f1, const feature::Featur
 std::vector<int> match_in_window(const feature::Features& f1, const feature::Features& f2,
                                  const feature::FeatureGrid& grid2,
                                  const std::vector<Eigen::Vector2d>& search_centres, double window,
-                                 double ratio, int max_level) {
+                                 double ratio) {
     std::vector<int> best_in_2(f2.size(), 256), owner(f2.size(), -1);
     std::vector<int> m12(f1.size(), -1);
     for (std::size_t i = 0; i < f1.size(); ++i) {
         const int level = f1.keypoints[i].octave;
-        if (level > max_level)
-            continue;
         const Eigen::Vector2d& p = search_centres[i];
         int best = 256, second = 256, best_j = -1;
-        const int lo = max_level == 0 ? 0 : std::max(0, level - 1);
-        const int hi = max_level == 0 ? 0 : level + 1;
-        for (int j : grid2.in_area(p.x(), p.y(), window, lo, hi)) {
+        for (int j : grid2.in_area(p.x(), p.y(), window, std::max(0, level - 1), level + 1)) {
             const int d = feature::hamming(f1.descriptors[i], f2.descriptors[static_cast<std::size_t>(j)]);
             if (d > best_in_2[static_cast<std::size_t>(j)])
                 continue;

@@ -34,15 +34,15 @@ int match_by_projection(const feature::Features& features, const feature::Featur
                         const std::vector<ProjectedPoint>& points, std::vector<data::PointId>& matches,
                         double ratio = 0.8, int max_distance = kThresholdHigh);
 
-// Matches of features of image 1 to image 2 for initialization: each feature i of image 1 up to
-// pyramid level `max_level` is looked for within `window` pixels of search_centres[i] in image 2
-// (where it was last seen, so that features followed from frame to frame may move far), among
-// features one level either side of its own. Returns for each feature of image 1 the index in
-// image 2 or -1.
+// Matches of features of image 1 to image 2 for initialization: each feature i of image 1 is
+// looked for within `window` pixels of search_centres[i] in image 2 (where it was last seen, so
+// that features followed from frame to frame may move far), among features one pyramid level
+// either side of its own (level 0 alone gave 100-220 matches between neighbouring frames of a
+// foreign walk). Returns for each feature of image 1 the index in image 2 or -1.
 std::vector<int> match_in_window(const feature::Features& f1, const feature::Features& f2,
                                  const feature::FeatureGrid& grid2,
                                  const std::vector<Eigen::Vector2d>& search_centres, double window,
-                                 double ratio = 0.9, int max_level = 0);
+                                 double ratio = 0.9);
 
 // Pairs (feature of k1, feature of k2), both without a map point, whose descriptors match and whose
 // positions satisfy x2^T F12 x1 = 0 within the level's noise. F12 maps undistorted pixels of k1 to

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <set>
 
+#include "core/common/splitmix64.hpp"
 #include "core/feature/features.hpp"
 #include "core/optimize/pose_graph.hpp"
-#include "core/slam/sim3_ransac.hpp"
 
 namespace blindnav::slam {
 namespace {
@@ -22,6 +22,15 @@ Sim3 from_pose(const Eigen::Isometry3d& world_to_camera) {
 
 Eigen::Vector3d view_direction(const data::Keyframe& kf) {
     return kf.camera_to_world().linear().col(2);
+}
+
+Sim3 umeyama(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
+    Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
+    for (std::size_t k = 0; k < from.size(); ++k) {
+        a.col(static_cast<Eigen::Index>(k)) = from[k];
+        b.col(static_cast<Eigen::Index>(k)) = to[k];
+    }
+    return Sim3::from_matrix(Eigen::umeyama(a, b, true));
 }
 
 std::set<data::PointId> neighbourhood_points(const data::Map& map, const data::Keyframe& kf) {
@@ -110,17 +119,57 @@ std::vector<std::pair<data::PointId, data::PointId>> LoopCloser::match_points(
 
 std::optional<Sim3> LoopCloser::estimate(const std::vector<std::pair<data::PointId, data::PointId>>& pairs,
                                          double threshold, std::vector<std::size_t>* inliers) const {
+    if (pairs.size() < static_cast<std::size_t>(options_.min_inliers))
+        return std::nullopt;
     std::vector<Eigen::Vector3d> from, to;
     for (const auto& [a, b] : pairs) {
         from.push_back(map_.point(a)->position());
         to.push_back(map_.point(b)->position());
     }
-    return estimate_sim3_ransac(from, to,
-                                {.inlier_distance = threshold,
-                                 .min_inliers = options_.min_inliers,
-                                 .iterations = options_.ransac_iterations,
-                                 .seed = 0x5eed100cull},
-                                inliers);
+    const auto count = [&](const Sim3& s, std::vector<std::size_t>* in) {
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < from.size(); ++k) {
+            if ((s.apply(from[k]) - to[k]).norm() < threshold) {
+                ++n;
+                if (in)
+                    in->push_back(k);
+            }
+        }
+        return n;
+    };
+    SplitMix64 rng{0x5eed100cull + pairs.size()};  // repeatable
+    std::size_t best = 0;
+    Sim3 best_fit;
+    for (int it = 0; it < options_.ransac_iterations; ++it) {
+        std::size_t k[3];
+        for (auto& x : k)
+            x = rng.next() % from.size();
+        if (k[0] == k[1] || k[1] == k[2] || k[0] == k[2])
+            continue;
+        const Sim3 s = umeyama({from[k[0]], from[k[1]], from[k[2]]}, {to[k[0]], to[k[1]], to[k[2]]});
+        if (!std::isfinite(s.scale) || s.scale <= 0)
+            continue;
+        const std::size_t n = count(s, nullptr);
+        if (n > best) {
+            best = n;
+            best_fit = s;
+        }
+    }
+    if (best < static_cast<std::size_t>(options_.min_inliers))
+        return std::nullopt;
+    // Refit on every inlier, then recount.
+    std::vector<std::size_t> in;
+    count(best_fit, &in);
+    std::vector<Eigen::Vector3d> f, t;
+    for (std::size_t k : in) {
+        f.push_back(from[k]);
+        t.push_back(to[k]);
+    }
+    const Sim3 refined = umeyama(f, t);
+    inliers->clear();
+    if (count(refined, inliers) < static_cast<std::size_t>(options_.min_inliers))
+        return std::nullopt;
+    return refined;
 }
 
 std::optional<LoopCandidate> LoopCloser::detect(data::KeyframeId current_id) {

@@ -46,10 +46,8 @@ std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& 
     auto discard = [&](const std::string& why) -> std::optional<InitialMap> {
         if (reason != nullptr)
             *reason = why;
-        for (data::PointId p : created) {
-            if (map.point(p) != nullptr)
-                map.erase_point(p);
-        }
+        for (data::PointId p : created)
+            map.erase_point(p);
         map.erase_keyframe(k2.id());
         map.erase_keyframe(k1.id());
         return std::nullopt;

@@ -48,7 +48,6 @@ std::optional<MergeCandidate> MapMerger::detect(data::KeyframeId current_id, con
     frame.index = current->frame_index();
     frame.features = current->features();
     index_features(frame, ctx_.width, ctx_.height);
-    frame.reset_matches();
     const bool debug = std::getenv("BLINDNAV_DEBUG_MERGES") != nullptr;
     for (data::KeyframeId candidate : found_in) {
         const auto found = relocalize_against(ctx_, map_, frame, {candidate}, options_.min_inliers);
@@ -114,13 +113,12 @@ std::optional<MergeCandidate> MapMerger::detect(data::KeyframeId current_id, con
         correction.rotation = in_found.linear().transpose() * in_own.linear();
         correction.translation =
             in_found.linear().transpose() * (scale * in_own.translation() - in_found.translation());
-        const std::optional<Sim3> s_found = correction;
         MergeCandidate c;
         c.current = current_id;
         c.found = *found;
         c.from_segment = current->segment();
         c.into_segment = map_.keyframe(*found)->segment();
-        c.correction = *s_found;
+        c.correction = correction;
         for (std::size_t k : inliers)
             c.fused.push_back(pairs[k]);
         return c;
@@ -128,21 +126,18 @@ std::optional<MergeCandidate> MapMerger::detect(data::KeyframeId current_id, con
     return std::nullopt;
 }
 
-std::optional<MergeResult> MapMerger::merge(const MergeCandidate& c) {
+bool MapMerger::merge(const MergeCandidate& c) {
     auto lock = map_.lock();
     const data::Keyframe* current = map_.keyframe(c.current);
     const data::Keyframe* found = map_.keyframe(c.found);
     // Culled or merged meanwhile: the next keyframe tries again.
     if (current == nullptr || found == nullptr || current->segment() != c.from_segment ||
         found->segment() != c.into_segment)
-        return std::nullopt;
+        return false;
     map_.merge_segment(c.from_segment, c.into_segment, c.correction);
-    int fused = 0;
     for (const auto& [mine, theirs] : c.fused) {
-        if (map_.point(mine) != nullptr && map_.point(theirs) != nullptr) {
+        if (map_.point(mine) != nullptr && map_.point(theirs) != nullptr)
             map_.replace_point(mine, theirs);
-            ++fused;
-        }
     }
     for (data::KeyframeId id : map_.keyframes_in_order(c.into_segment))
         map_.update_covisibility(id);
@@ -150,7 +145,7 @@ std::optional<MergeResult> MapMerger::merge(const MergeCandidate& c) {
         if (map_.point(theirs) != nullptr)
             map_.update_point_appearance(theirs, ctx_.level_scales);
     }
-    return MergeResult{c.from_segment, c.into_segment, c.correction, fused};
+    return true;
 }
 
 }  // namespace blindnav::slam

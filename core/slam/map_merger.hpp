@@ -39,12 +39,6 @@ struct MergeCandidate {
     std::vector<std::pair<data::PointId, data::PointId>> fused;  // (current's point, found's point)
 };
 
-struct MergeResult {
-    int from_segment = 0, into_segment = 0;
-    Sim3 correction;
-    int fused = 0;
-};
-
 class MapMerger {
   public:
     MapMerger(const SlamContext& context, data::Map& map, MapMergingOptions options = {});
@@ -53,9 +47,10 @@ class MapMerger {
     // map lock.
     std::optional<MergeCandidate> detect(data::KeyframeId current, const std::set<int>& ignored);
     // Carries the current segment into the found one (Map::merge_segment) and fuses the shared
-    // points. Takes the map lock; the caller keeps tracking paused and moves what it holds in the
-    // old coordinates (Tracker::segment_merged).
-    std::optional<MergeResult> merge(const MergeCandidate& candidate);
+    // points; false when either keyframe was culled or merged meanwhile. Takes the map lock; the
+    // caller keeps tracking paused and moves what it holds in the old coordinates
+    // (Tracker::segment_merged).
+    bool merge(const MergeCandidate& candidate);
 
   private:
     std::vector<data::KeyframeId> candidates(int current_segment, const std::set<int>& ignored);

@@ -142,17 +142,16 @@ void Recorder::merge_segments(data::KeyframeId id) {
     if (!found)
         return;
     std::lock_guard pause(tracking_mutex_);  // between two frames
-    const auto merged = merger_.merge(*found);
-    if (!merged)
+    if (!merger_.merge(*found))
         return;
-    tracker_.segment_merged(merged->from_segment, merged->into_segment, merged->correction);
+    tracker_.segment_merged(found->from_segment, found->into_segment, found->correction);
     // Frames tracked in the moved segment: their poses relative to its keyframes take its new scale.
     for (FrameRecord& f : frames_) {
-        if (f.segment != merged->from_segment)
+        if (f.segment != found->from_segment)
             continue;
-        f.segment = merged->into_segment;
-        f.camera_from_reference.translation() *= merged->correction.scale;
-        f.world_to_camera = carried_world_to_camera(f.world_to_camera, merged->correction);
+        f.segment = found->into_segment;
+        f.camera_from_reference.translation() *= found->correction.scale;
+        f.world_to_camera = carried_world_to_camera(f.world_to_camera, found->correction);
     }
     merges_.fetch_add(1);
 }

@@ -213,9 +213,8 @@ TrackResult Tracker::initialize(Frame& frame) {
         r.note = "waiting for movement";
         return r;
     }
-    const std::vector<int> m12 =
-        match::match_in_window(init_reference_->features, frame.features, frame.grid, init_search_centres_,
-                               kInitWindow, 0.9, static_cast<int>(ctx_.level_scales.size()) - 1);
+    const std::vector<int> m12 = match::match_in_window(init_reference_->features, frame.features, frame.grid,
+                                                        init_search_centres_, kInitWindow);
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
         init_reference_ = frame;

@@ -9,17 +9,12 @@
 
 #include "core/common/sim3.hpp"
 #include "core/data/map.hpp"
+#include "tests/support/random_pose.hpp"
 
 namespace blindnav {
 namespace {
 
-Eigen::Isometry3d random_pose(std::mt19937_64& rng) {
-    std::normal_distribution<double> n(0, 1);
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-    t.translation() = Eigen::Vector3d(n(rng), n(rng), n(rng));
-    return t;
-}
+using test::random_pose;
 
 feature::Features features(std::size_t n) {
     feature::Features f;
@@ -31,6 +26,20 @@ feature::Features features(std::size_t n) {
     return f;
 }
 
+// `count` keyframes at random poses with `features_each` features: the first two in segment 0, the
+// rest in segment 1.
+std::vector<data::KeyframeId> add_keyframes(data::Map& map, std::mt19937_64& rng, int count,
+                                            std::size_t features_each) {
+    std::vector<data::KeyframeId> kfs;
+    for (int k = 0; k < count; ++k) {
+        data::Keyframe& kf = map.add_keyframe(static_cast<std::uint64_t>(k), Timestamp::from_ns(k * 1000LL),
+                                              features(features_each), random_pose(rng), 640, 480);
+        kf.set_segment(k < 2 ? 0 : 1);
+        kfs.push_back(kf.id());
+    }
+    return kfs;
+}
+
 Eigen::Vector2d projected(const Eigen::Isometry3d& world_to_camera, const Eigen::Vector3d& p) {
     const Eigen::Vector3d c = world_to_camera * p;
     return c.head<2>() / c.z();
@@ -40,13 +49,7 @@ TEST(MapSegments, AMergedSegmentKeepsEveryViewAndTakesTheNewCoordinates) {
     std::mt19937_64 rng(11);
     data::Map map;
     // Segment 0: two keyframes sharing a point. Segment 1: three keyframes sharing two points.
-    std::vector<data::KeyframeId> kfs;
-    for (int k = 0; k < 5; ++k) {
-        data::Keyframe& kf = map.add_keyframe(static_cast<std::uint64_t>(k), Timestamp::from_ns(k * 1000LL),
-                                              features(2), random_pose(rng), 640, 480);
-        kf.set_segment(k < 2 ? 0 : 1);
-        kfs.push_back(kf.id());
-    }
+    const std::vector<data::KeyframeId> kfs = add_keyframes(map, rng, 5, 2);
     std::normal_distribution<double> n(0, 3);
     const data::PointId p0 = map.add_point({n(rng), n(rng), n(rng)}, kfs[0]).id();
     map.associate(kfs[0], 0, p0);
@@ -109,13 +112,7 @@ TEST(MapSegments, AMergedSegmentKeepsEveryViewAndTakesTheNewCoordinates) {
 TEST(MapSegments, ErasingASegmentLeavesTheOtherWhole) {
     std::mt19937_64 rng(12);
     data::Map map;
-    std::vector<data::KeyframeId> kfs;
-    for (int k = 0; k < 4; ++k) {
-        data::Keyframe& kf = map.add_keyframe(static_cast<std::uint64_t>(k), Timestamp::from_ns(k * 1000LL),
-                                              features(1), random_pose(rng), 640, 480);
-        kf.set_segment(k < 2 ? 0 : 1);
-        kfs.push_back(kf.id());
-    }
+    const std::vector<data::KeyframeId> kfs = add_keyframes(map, rng, 4, 1);
     const data::PointId a = map.add_point({0, 0, 5}, kfs[0]).id();
     map.associate(kfs[0], 0, a);
     map.associate(kfs[1], 0, a);

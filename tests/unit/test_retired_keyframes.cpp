@@ -6,17 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "core/data/map.hpp"
+#include "tests/support/random_pose.hpp"
 
 namespace blindnav {
 namespace {
 
-Eigen::Isometry3d random_pose(std::mt19937_64& rng) {
-    std::normal_distribution<double> n(0, 1);
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-    t.translation() = Eigen::Vector3d(n(rng), n(rng), n(rng));
-    return t;
-}
+using test::random_pose;
 
 data::KeyframeId add(data::Map& map, int k, const Eigen::Isometry3d& pose) {
     return map
