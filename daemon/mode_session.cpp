@@ -29,13 +29,15 @@ std::string metres_text(double m) {
 }  // namespace
 
 std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread,
-                           double unjoined_seconds) {
+                           const std::vector<std::string>& gaps, std::size_t gap_count) {
     std::string s = spoken_name(map_name) + " saved";
-    // A part that tracking lost and never found again is not in the map: the route has a gap.
-    const std::string gap = unjoined_seconds >= 1
-                                ? " " + std::to_string(static_cast<int>(unjoined_seconds)) +
-                                      " seconds of the walk could not be joined: record it again."
-                                : "";
+    // Stretches that tracking lost and never joined again are not mapped: the helper walks them again.
+    std::string gap;
+    for (const std::string& g : gaps)
+        gap += " " + g;
+    if (gap.empty() && gap_count > 0)
+        gap = " The route has " + std::to_string(gap_count) + (gap_count == 1 ? " gap" : " gaps") +
+              ": record it again.";
     if (!length_m)
         return s + ", but its floor was not found: verify it before use." + gap;
     s += ", " + metres_text(*length_m);
@@ -94,19 +96,21 @@ class RecordSession final : public ModeSession {
                 session::save_recording(recorder_, camera_, store_.path_of(name_));
             std::optional<double> length;
             double spread = 0;
+            std::vector<std::string> gaps;
             try {
-                const auto geometry =
-                    session::route_geometry(recorder_.map(), guidance_.eye_height_m, false, name_);
-                length = geometry.route.length();
-                spread = geometry.floor.height_spread;
+                const session::RoutePlan plan =
+                    session::route_plan(recorder_.map(), guidance_.eye_height_m, false, name_);
+                length = plan.mapped_length_m();
+                for (const session::RouteLeg& leg : plan.legs)
+                    spread = std::max(spread, leg.geometry.floor.height_spread);
+                gaps = session::gap_sentences(plan);
             } catch (const Error&) {
                 // No floor, no metric length: the sentence says so.
             }
             saved_bytes_ = saved.bytes;
-            const double unjoined_s =
-                static_cast<double>(recorder_.segments().frames_dropped) / std::max(1.0, camera_.fps);
-            return say("map", saved_sentence(name_, length, spread, unjoined_s), kInfoPriority, "arrived",
-                       "triple");
+            return say("map",
+                       saved_sentence(name_, length, spread, gaps, session::route_gaps(recorder_.map())),
+                       kInfoPriority, "arrived", "triple");
         } catch (const Error& e) {
             save_error_ = e.what();
             return say("error", "The map could not be saved.", kUrgentPriority, "error", "long");
@@ -226,10 +230,8 @@ class NavigateSession final : public ModeSession {
           name_(std::move(name)),
           with_detector_(with_detector),
           navigation_(
-              *map_,
-              session::route_geometry(*map_->file.map, guidance.eye_height_m, reverse, name_, map_->scale),
-              options(guidance, with_detector)),
-          metres_per_unit_(navigation_.ground().metres_per_unit()) {}
+              *map_, session::route_plan(*map_->file.map, guidance.eye_height_m, reverse, name_, map_->scale),
+              options(guidance, with_detector)) {}
 
     const char* mode() const override { return "navigate"; }
     bool wants_detections() const override { return with_detector_; }
@@ -242,7 +244,7 @@ class NavigateSession final : public ModeSession {
         last_ = s.guidance;
         state_ = s.localization.state;
         if (events) {
-            *events << session::frame_event(s, metres_per_unit_).dump() << "\n";
+            *events << session::frame_event(s, navigation_.ground().metres_per_unit()).dump() << "\n";
             if (s.cue)
                 *events << session::cue_event(*s.cue).dump() << "\n";
         }
@@ -289,7 +291,6 @@ class NavigateSession final : public ModeSession {
     std::string name_;
     bool with_detector_;
     session::NavigationSession navigation_;
-    double metres_per_unit_;
     guidance::Guidance last_;
     slam::LocalizationState state_ = slam::LocalizationState::lost;
 };

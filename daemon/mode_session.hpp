@@ -65,10 +65,10 @@ std::string spoken_name(const std::string& map_name);
 
 // What the helper hears when a recording is saved: the route's length, and a warning to verify the
 // map first when its floor was not found (`length_m` empty: no metric scale) or its scale drifts
-// along the route by more than verify accepts (session::kMaxScaleSpread). `unjoined_seconds`: how
-// much of the walk was mapped in a segment never joined to the route (slam::SegmentReport), which
-// the saved map leaves out; the helper is asked to walk the route again.
+// along the route by more than verify accepts (session::kMaxScaleSpread). `gaps`: where the route
+// has a stretch no map segment covers (session::gap_sentences), said after it; with no metric
+// length, how many there are.
 std::string saved_sentence(const std::string& map_name, std::optional<double> length_m, double scale_spread,
-                           double unjoined_seconds = 0);
+                           const std::vector<std::string>& gaps = {}, std::size_t gap_count = 0);
 
 }  // namespace blindnav::daemon

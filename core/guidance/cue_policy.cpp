@@ -11,6 +11,8 @@ int priority_of(CueKind k) {
             return 0;
         case CueKind::lost:
             return 1;
+        case CueKind::gap:
+            return 1;
         case CueKind::off_route:
             return 2;
         case CueKind::relocalized:
@@ -120,6 +122,8 @@ const char* to_string(CueKind k) {
             return "obstacle";
         case CueKind::lost:
             return "lost";
+        case CueKind::gap:
+            return "gap";
         case CueKind::relocalized:
             return "relocalized";
         case CueKind::off_route:
@@ -170,6 +174,26 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
                    "obstacle", "both_fast"));
     }
     const bool trusted = quality == PoseQuality::trusted;
+    if (g.at_gap) {
+        // Guidance pauses: neither "lost" (the place is not mapped, and the user knows) nor any
+        // route cue until the next part is found.
+        if (!announced_gap_ || t - last_time_[static_cast<int>(CueKind::gap)] >= options_.gap_reminder_s) {
+            offer(make(CueKind::gap, t,
+                       announced_gap_ ? "Gap in the route. Guidance paused."
+                                      : "The route has a gap here. Guidance pauses until the next part.",
+                       "lost", "long"));
+        }
+        last_quality_ = quality;
+        std::optional<Cue> played = choose(t, pick);
+        if (played && played->kind == CueKind::gap)
+            announced_gap_ = true;
+        if (played && played->kind == CueKind::obstacle)
+            warned_ = obstacle;
+        return played;
+    }
+    if (announced_gap_ && trusted) {
+        offer(make(CueKind::relocalized, t, "Next part of the route found", "found", "short"));
+    }
     if (!trusted) {
         // Said at once when the position is lost, then reminded; low confidence counts as lost for
         // guidance (nothing is guessed), but is only announced after the first trusted fix.
@@ -239,8 +263,10 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             warned_ = obstacle;
         if (played->kind == CueKind::lost)
             announced_lost_ = true;
-        if (played->kind == CueKind::relocalized)
+        if (played->kind == CueKind::relocalized) {
             announced_lost_ = false;
+            announced_gap_ = false;
+        }
         if (played->kind == CueKind::off_route)
             off_route_ = true;
         if (played->kind == CueKind::back_on_route)

@@ -1,7 +1,7 @@
 #pragma once
-// What the user hears and feels, and when. The most urgent cue wins (obstacle > lost > off-route >
-// turn > progress); cues never pile up (at most one per frame, the rest are dropped, not queued); a
-// kind is not repeated faster than its interval; a cue never cuts off a more urgent one that is
+// What the user hears and feels, and when. The most urgent cue wins (obstacle > lost or a gap in the
+// route > off-route > turn > progress); cues never pile up (at most one per frame, the rest are dropped, not
+// queued); a kind is not repeated faster than its interval; a cue never cuts off a more urgent one that is
 // still playing; "repeat last" is always available.
 
 #include <optional>
@@ -13,7 +13,7 @@
 
 namespace blindnav::guidance {
 
-enum class CueKind { obstacle, lost, relocalized, off_route, back_on_route, turn, arrived, progress };
+enum class CueKind { obstacle, lost, gap, relocalized, off_route, back_on_route, turn, arrived, progress };
 const char* to_string(CueKind kind);
 
 struct Cue {
@@ -48,6 +48,9 @@ struct CuePolicyOptions {
     int turn_confirm_frames = 6;  // a turn is said once it holds this many frames (0.2 s)
     double speech_seconds_per_char = 0.065;
     DirectionWords directions = DirectionWords::words;
+    // At a gap of the route (Guidance::at_gap) guidance is paused: said once, then reminded this
+    // often (the user walks it with help; "position lost" would tell them to stop for nothing).
+    double gap_reminder_s = 15.0;
     // A turn of the route is announced once when it is this far ahead ("In 4 metres, turn left"),
     // unless it is already nearer than turn_ahead_min_m (the turn itself is then said).
     double turn_ahead_m = 4.0;
@@ -74,9 +77,10 @@ class CuePolicy {
     std::optional<Cue> last_;
     double playing_until_ = -1;
     int playing_priority_ = 99;
-    double last_time_[8] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
+    double last_time_[9] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
     PoseQuality last_quality_ = PoseQuality::trusted;
     bool ever_trusted_ = false, announced_lost_ = false, off_route_ = false, arrived_ = false;
+    bool announced_gap_ = false;  // the user was told guidance pauses at a gap
     NextStep pending_step_ = NextStep::unknown, said_step_ = NextStep::straight;
     int pending_frames_ = 0;
     double next_progress_s_ = -1;

@@ -64,6 +64,17 @@ double weighted_median(std::vector<std::pair<double, double>> values) {
     return values.empty() ? 0 : values.back().first;
 }
 
+// The segment of the keyframes that see the point (a point is seen from one segment only).
+int segment_of(const data::Map& map, const data::MapPoint& point) {
+    if (const data::Keyframe* kf = map.keyframe(point.first_keyframe()))
+        return kf->segment();
+    for (const auto& [id, feature] : point.observations()) {
+        if (const data::Keyframe* kf = map.keyframe(id))
+            return kf->segment();
+    }
+    return -1;
+}
+
 // When a point was first mapped: the earliest keyframe that has it (its first one may be culled).
 double first_seen(const data::Map& map, const data::MapPoint& point) {
     double t = 1e300;
@@ -125,9 +136,10 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
             *reason = why;
         return std::nullopt;
     };
-    const auto order = map.keyframes_in_order();
+    const auto order = o.segment < 0 ? map.keyframes_in_order() : map.keyframes_in_order(o.segment);
     if (order.size() < 2)
-        return fail("the map has fewer than two keyframes");
+        return fail(o.segment < 0 ? "the map has fewer than two keyframes"
+                                  : "the part of the map has fewer than two keyframes");
     std::vector<Eigen::Vector3d> centres;
     std::vector<double> stamps;
     Eigen::Vector3d cameras_up = Eigen::Vector3d::Zero();
@@ -144,6 +156,8 @@ std::optional<FloorFit> fit_floor(const data::Map& map, std::string* reason, con
     std::vector<double> below, seen_at;
     const std::size_t stride = std::max<std::size_t>(1, centres.size() / 200);
     for (data::PointId id : map.point_ids()) {
+        if (o.segment >= 0 && segment_of(map, *map.point(id)) != o.segment)
+            continue;  // another part's coordinates
         const Eigen::Vector3d& p = map.point(id)->position();
         std::size_t nearest = 0;
         double best = 1e300;

@@ -58,6 +58,9 @@ struct FloorFitOptions {
     int min_ahead_points = 20;     // in that band, among the points a keyframe sees
     double min_local_share = 0.2;  // keyframes with a local height, to use their median
     int spread_window = 5;         // local heights (keyframes in a row) smoothed for the spread
+    // The keyframes and points of this map segment only (Keyframe::segment: the parts of a route
+    // that never met have coordinates of their own); -1: the whole map.
+    int segment = -1;
 };
 
 // Nothing when no floor has enough support (a map without a visible floor); `reason` says why.

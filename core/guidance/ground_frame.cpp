@@ -26,8 +26,10 @@ double GroundFrame::height(const Eigen::Vector3d& p) const {
     return scale_ * (p - origin_).dot(up_);
 }
 
-GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit) {
-    const data::Keyframe* first = map.keyframe(map.keyframes_in_order().front());
+GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit,
+                                  int segment) {
+    const auto order = segment < 0 ? map.keyframes_in_order() : map.keyframes_in_order(segment);
+    const data::Keyframe* first = map.keyframe(order.front());
     // The floor at the route's camera height under the first keyframe: heights then agree with
     // the scale (a camera is at the eye height), also where the map's scale drifts.
     const Eigen::Vector3d origin = first->centre() - floor.camera_height_units * floor.plane.normal;

@@ -35,8 +35,10 @@ class GroundFrame {
     double scale_ = 1.0;
 };
 
-// The route's ground frame on `floor` (its normal is up), origin under the first keyframe.
-GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit);
+// The route's ground frame on `floor` (its normal is up), origin under the first keyframe (of
+// `segment` when it is not -1: the floor was then fitted to that segment).
+GroundFrame ground_frame_on_floor(const data::Map& map, const FloorFit& floor, double metres_per_unit,
+                                  int segment = -1);
 // The route's ground frame: floor from fit_floor, scale from the eye height (automatic scale, the
 // issue's way 1), origin under the first keyframe.
 std::optional<GroundFrame> ground_frame_from_eye_height(const data::Map& map, double eye_height_m,

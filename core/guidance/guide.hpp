@@ -54,6 +54,10 @@ struct Guidance {
     NextStep paper_step = NextStep::unknown;  // the paper's rule, always computed beside
     bool arrived = false;
     std::optional<TurnAhead> turn_ahead;  // the route's next turn, if any is left
+    // The user has come to the end of a mapped part of the route that is not its end (the recording
+    // left a stretch unmapped: session::RoutePlan): guidance is paused (valid is false) until the
+    // next part is found.
+    bool at_gap = false;
 };
 
 class Guide {

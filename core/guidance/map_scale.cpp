@@ -112,6 +112,10 @@ StoredScale scale_from_check_points(const data::Map& map, double t1, double t2, 
         throw Error("the measured distance must be between 1 and 1000 metres (a longer one is more exact)");
     const data::Keyframe& a = nearest_keyframe(map, t1, max_gap_s);
     const data::Keyframe& b = nearest_keyframe(map, t2, max_gap_s);
+    if (a.segment() != b.segment())
+        throw Error(
+            "the two check points lie in parts of the route that were mapped apart (the route has a "
+            "gap between them): choose both within one part");
     const double units = (a.centre() - b.centre()).norm();
     if (&a == &b || !(units > 1e-9))
         throw Error("the two check points are the same place of the recording: choose times further apart");

@@ -36,7 +36,9 @@ StoredScale decode_scale(const std::vector<std::uint8_t>& bytes, const std::stri
 
 // The scale from two places of the recording, given by their recording times: the keyframes nearest
 // those times (each within max_gap_s) and the distance between their camera centres. Throws
-// blindnav::Error saying what is wrong (times outside the recording, places too close together).
+// blindnav::Error saying what is wrong (times outside the recording, places too close together, or
+// in two parts of a route with a gap, whose coordinates differ). A stored scale is used only on a
+// route without gaps (session::route_plan); each part of one with gaps is scaled by the eye height.
 StoredScale scale_from_check_points(const data::Map& map, double t1, double t2, double distance_m,
                                     double max_gap_s = 1.0);
 

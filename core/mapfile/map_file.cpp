@@ -152,6 +152,38 @@ std::vector<std::uint8_t> order_section(const data::Map& map) {
     return w.bytes();
 }
 
+// The map segment of each keyframe, in route order; written only when the map has more than one
+// (a recording whose segments never met): a reader that does not know the section must refuse the
+// file, since it would join the parts of the route across the gap.
+std::vector<std::uint8_t> segment_section(const data::Map& map) {
+    ByteWriter w;
+    const auto order = map.keyframes_in_order();
+    w.put(static_cast<std::uint64_t>(order.size()));
+    for (data::KeyframeId id : order)
+        w.put(static_cast<std::int32_t>(map.keyframe(id)->segment()));
+    return w.bytes();
+}
+
+bool has_several_segments(const data::Map& map) {
+    const auto order = map.keyframes_in_order();
+    return std::any_of(order.begin(), order.end(), [&](data::KeyframeId id) {
+        return map.keyframe(id)->segment() != map.keyframe(order.front())->segment();
+    });
+}
+
+void read_segments(ByteReader& r, data::Map& map) {
+    const auto order = map.keyframes_in_order();
+    const auto n = r.count("segment count", 4, kMaxKeyframes);
+    if (n != order.size())
+        r.fail("the segments do not list each keyframe of the route");
+    for (data::KeyframeId id : order) {
+        const auto segment = r.get<std::int32_t>("keyframe segment");
+        if (segment < 0)
+            r.fail("a keyframe has a negative segment");
+        map.keyframe(id)->set_segment(segment);
+    }
+}
+
 void put_section(ByteWriter& w, const SectionTag& t, const std::vector<std::uint8_t>& bytes) {
     w.put_bytes(t.data(), 4);
     w.put(static_cast<std::uint64_t>(bytes.size()));
@@ -333,6 +365,8 @@ std::vector<std::uint8_t> encode(const camera::CameraSettings& settings, const d
     put_section(payload, tag("KFRM"), keyframe_section(map));
     put_section(payload, tag("MPTS"), point_section(map));
     put_section(payload, tag("ORDR"), order_section(map));
+    if (has_several_segments(map))
+        put_section(payload, tag("SGMT"), segment_section(map));
     for (const auto& [t, bytes] : extra_sections)
         put_section(payload, t, bytes);
 
@@ -385,6 +419,7 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
     ByteReader sections(payload, payload_size, origin);
     const std::vector<SectionTag> critical = {tag("CAMR"), tag("KFRM"), tag("MPTS"), tag("ORDR")};
     std::size_t next_critical = 0;
+    bool segments_read = false;  // SGMT: optional, after ORDR
     while (sections.remaining() > 0) {
         SectionTag t;
         sections.get_bytes(t.data(), 4, "section tag");
@@ -422,6 +457,11 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
             if (r.remaining() != 0)
                 r.fail("unexpected bytes at the end of the section");
             ++next_critical;
+        } else if (t == tag("SGMT") && next_critical == critical.size() && !segments_read) {
+            read_segments(r, *out.map);
+            if (r.remaining() != 0)
+                r.fail("unexpected bytes at the end of the section");
+            segments_read = true;
         } else if (is_critical(t)) {
             throw Error(origin + ": corrupt or newer map file: unexpected critical section '" + tag_name(t) +
                         "'");

@@ -9,7 +9,10 @@
 // Sections whose tag starts with an upper-case letter are critical (a reader that does not know one
 // refuses the file); a lower-case first letter marks an ancillary section that an older reader may
 // skip (the convention of PNG chunks). Critical sections of version 1, in this order:
-//   CAMR camera and ORB settings, KFRM keyframes, MPTS map points, ORDR recording order (the route).
+//   CAMR camera and ORB settings, KFRM keyframes, MPTS map points, ORDR recording order (the route),
+//   then, only in a map whose recording left parts that never met (Keyframe::segment), SGMT: each
+//   route keyframe's segment (i32, route order). A reader without SGMT refuses such a file rather
+//   than join the parts across the gap; a map of one segment is written as before.
 // Per feature the file keeps position, angle, level and descriptor; the undistorted position is
 // derived again on loading exactly as the extractor derives it, the keypoint size from its level,
 // and the FAST response (read only while extracting) is not kept.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/common/error.hpp"
+
 namespace blindnav::session {
 
 guidance::PoseQuality quality_of(slam::LocalizationState state) {
@@ -16,14 +18,47 @@ guidance::PoseQuality quality_of(slam::LocalizationState state) {
     return guidance::PoseQuality::lost;
 }
 
-NavigationSession::NavigationSession(const LoadedMap& map, RouteGeometry geometry, NavigationOptions options)
+NavigationSession::NavigationSession(const LoadedMap& map, RoutePlan plan, NavigationOptions options)
     : map_(map),
       options_(options),
       ideal_camera_(map.settings.camera.fx(), map.settings.camera.fy(), map.settings.camera.cx(),
                     map.settings.camera.cy(), map.settings.camera.width(), map.settings.camera.height()),
       localizer_(map.settings, *map.file.map, map.vocabulary),
-      guide_(std::move(geometry.route), geometry.frame, options.guide),
-      cues_(options.cues) {}
+      plan_(std::move(plan)),
+      cues_(options.cues) {
+    if (plan_.legs.empty())
+        throw Error("the route has no mapped part to guide along");
+    for (const RouteLeg& leg : plan_.legs)
+        guides_.emplace_back(leg.geometry.route, leg.geometry.frame, options.guide);
+}
+
+NavigationSession::NavigationSession(const LoadedMap& map, RouteGeometry geometry, NavigationOptions options)
+    : NavigationSession(map, RoutePlan{{RouteLeg{0, std::move(geometry), 0, 0}}}, options) {}
+
+std::size_t NavigationSession::leg_of(const slam::LocalizationResult& r,
+                                      const Eigen::Isometry3d& camera_to_world) const {
+    if (plan_.legs.size() == 1)
+        return 0;
+    const data::Keyframe* reference = map_.file.map->keyframe(r.reference);
+    if (reference == nullptr)
+        return leg_;
+    std::size_t best = leg_;
+    double nearest = 1e300;
+    for (std::size_t k = 0; k < plan_.legs.size(); ++k) {
+        if (plan_.legs[k].segment != reference->segment())
+            continue;
+        const double d = guides_[k]
+                             .route()
+                             .dense()
+                             .project(guides_[k].frame().to_ground(camera_to_world.translation()))
+                             .distance;
+        if (d < nearest) {
+            nearest = d;
+            best = k;
+        }
+    }
+    return best;
+}
 
 const NavigationSession::PastView* NavigationSession::view_at(double t) const {
     // The trusted frame nearest in time, if one is within a tenth of a second.
@@ -45,7 +80,7 @@ const NavigationSession::PastView* NavigationSession::view_before(const PastView
         if (v.t >= now.t)
             break;
         const double baseline = (v.camera_to_world.translation() - now.camera_to_world.translation()).norm() *
-                                guide_.frame().metres_per_unit();
+                                guide().frame().metres_per_unit();
         if (baseline >= options_.min_baseline_m)
             best = &v;
     }
@@ -64,13 +99,13 @@ std::optional<std::pair<guidance::ObstacleEstimate, const char*>> NavigationSess
                                              {before->camera_to_world, &before->features}, d.box);
         if (depth) {
             if (auto e =
-                    guidance::estimate_obstacle_towards(guide_.frame(), now->camera_to_world, depth->point,
-                                                        depth->bearing, guide_.route(), user_route_s))
+                    guidance::estimate_obstacle_towards(guide().frame(), now->camera_to_world, depth->point,
+                                                        depth->bearing, guide().route(), user_route_s))
                 return std::make_pair(*e, "features");
         }
     }
-    if (auto e = guidance::estimate_obstacle(guide_.frame(), map_.settings.camera, now->camera_to_world,
-                                             d.box, guide_.route(), user_route_s))
+    if (auto e = guidance::estimate_obstacle(guide().frame(), map_.settings.camera, now->camera_to_world,
+                                             d.box, guide().route(), user_route_s))
         return std::make_pair(*e, "foot");
     return std::nullopt;
 }
@@ -82,8 +117,44 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
     s.localization = localizer_.process(grey, Timestamp::from_seconds(t));
     s.quality = quality_of(s.localization.state);
     s.camera_to_world = s.localization.world_to_camera.inverse();
-    s.guidance = guide_.update(s.camera_to_world, s.quality);
-    if (s.quality == guidance::PoseQuality::trusted && options_.with_detections) {
+    // A pose in another part of the route is in that part's coordinates: it is guided there only
+    // once it is trusted and on that part's route (a walker coming out of a gap stands before the
+    // next part's start, where "off route" would send them sideways); until then guidance pauses.
+    guidance::PoseQuality cue_quality = s.quality;
+    bool elsewhere = false;
+    if (s.quality != guidance::PoseQuality::lost) {
+        const std::size_t leg = leg_of(s.localization, s.camera_to_world);
+        if (leg != leg_) {
+            const guidance::Guide& other = guides_[leg];
+            const double off = other.route()
+                                   .dense()
+                                   .project(other.frame().to_ground(s.camera_to_world.translation()))
+                                   .distance;
+            if (s.quality == guidance::PoseQuality::trusted && off <= options_.guide.back_on_route_m) {
+                leg_ = leg;
+                at_gap_ = false;
+                recent_.clear();  // poses in another part's coordinates
+            } else {
+                elsewhere = true;
+            }
+        }
+    }
+    if (elsewhere) {
+        s.guidance = guidance::Guidance{};
+        if (!at_gap_)
+            cue_quality = guidance::PoseQuality::lost;  // no pose guidance can use: said as lost
+    } else {
+        s.guidance = guides_[leg_].update(s.camera_to_world, s.quality);
+    }
+    if (s.guidance.arrived && leg_ + 1 < guides_.size())
+        at_gap_ = true;  // the end of a part, not of the route
+    else if (at_gap_ && s.guidance.valid && s.guidance.route_left > 4 * options_.guide.arrive_m)
+        at_gap_ = false;  // walked back into the part
+    if (at_gap_) {
+        s.guidance = guidance::Guidance{};
+        s.guidance.at_gap = true;
+    }
+    if (s.quality == guidance::PoseQuality::trusted && !elsewhere && options_.with_detections) {
         recent_.push_back({t, s.camera_to_world, localizer_.localized_features()});
         while (!recent_.empty() && recent_.front().t < t - 1.5)
             recent_.pop_front();
@@ -113,14 +184,14 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
             report.confirmed = k.confirmed;
             // From where the user is now, not where the detector saw it from.
             report.estimate = guidance::estimate_obstacle_on_ground(k.ground, s.guidance.position,
-                                                                    guide_.route(), s.guidance.route_s);
+                                                                    guide().route(), s.guidance.route_s);
             const guidance::ObstacleEstimate& e = *report.estimate;
             if (k.confirmed && e.on_path && e.distance_m < options_.warn_distance_m &&
                 (!warning || e.distance_m < warning->distance_m))
                 warning = guidance::ObstacleWarning{report.object.label, e.distance_m, e.ground};
         }
     }
-    s.cue = cues_.update(t, s.quality, s.guidance, warning);
+    s.cue = cues_.update(t, cue_quality, s.guidance, warning);
     return s;
 }
 

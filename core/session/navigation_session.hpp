@@ -63,7 +63,10 @@ guidance::PoseQuality quality_of(slam::LocalizationState state);
 
 class NavigationSession {
   public:
-    // `map` must outlive the session.
+    // `map` must outlive the session. A route in several legs (a recording whose parts never met)
+    // is guided leg by leg: at the end of one that is not the last, guidance pauses and says so
+    // (Guidance::at_gap) until the user is localized in a later one.
+    NavigationSession(const LoadedMap& map, RoutePlan plan, NavigationOptions options = {});
     NavigationSession(const LoadedMap& map, RouteGeometry geometry, NavigationOptions options = {});
 
     // One camera frame at time t (seconds). `detections`, when given, were found in the frame taken
@@ -73,8 +76,11 @@ class NavigationSession {
                         const std::vector<DetectedObject>* detections = nullptr, double detections_t = 0);
 
     std::optional<guidance::Cue> repeat_last() const { return cues_.repeat_last(); }
-    const guidance::Guide& guide() const { return guide_; }
-    const guidance::GroundFrame& ground() const { return guide_.frame(); }
+    // The leg being walked (the first until the user is localized).
+    const guidance::Guide& guide() const { return guides_[leg_]; }
+    const guidance::GroundFrame& ground() const { return guide().frame(); }
+    std::size_t leg() const { return leg_; }
+    const RoutePlan& plan() const { return plan_; }
 
   private:
     struct PastView {
@@ -87,11 +93,18 @@ class NavigationSession {
     std::optional<std::pair<guidance::ObstacleEstimate, const char*>> place(const DetectedObject& d, double t,
                                                                             double user_route_s) const;
 
+    // The leg the pose is in: of its reference keyframe's segment, the one whose route passes
+    // nearest (a segment can hold two legs); the current leg when the pose has no reference.
+    std::size_t leg_of(const slam::LocalizationResult& r, const Eigen::Isometry3d& camera_to_world) const;
+
     const LoadedMap& map_;
     NavigationOptions options_;
     camera::PinholeCamera ideal_camera_;  // of the undistorted feature coordinates
     slam::Localizer localizer_;
-    guidance::Guide guide_;
+    RoutePlan plan_;
+    std::vector<guidance::Guide> guides_;  // one per leg
+    std::size_t leg_ = 0;
+    bool at_gap_ = false;  // the end of leg_ was reached and it is not the last
     guidance::CuePolicy cues_;
     guidance::ObstacleTracks tracks_;
     std::deque<PastView> recent_;  // trusted frames of the last 1.5 s: poses and features

@@ -9,8 +9,10 @@
 namespace blindnav::slam {
 namespace {
 
-std::optional<double> floor_spread(const data::Map& map) {
-    const auto fit = guidance::fit_floor(map);
+std::optional<double> floor_spread(const data::Map& map, int segment) {
+    guidance::FloorFitOptions options;
+    options.segment = segment;
+    const auto fit = guidance::fit_floor(map, nullptr, options);
     // A spread of 0 means too few keyframes had a floor under them to measure one.
     if (!fit || !(fit->height_spread > 0))
         return std::nullopt;
@@ -18,7 +20,7 @@ std::optional<double> floor_spread(const data::Map& map) {
 }
 
 // The floor's spread as if `bundle`'s solution were applied; the map is left as it was.
-std::optional<double> spread_of_solution(data::Map& map, const PreparedBundle& bundle) {
+std::optional<double> spread_of_solution(data::Map& map, const PreparedBundle& bundle, int segment) {
     const optimize::BaProblem& ba = bundle.problem;
     std::vector<Eigen::Isometry3d> poses(bundle.cameras.size());
     std::vector<Eigen::Vector3d> points(bundle.points.size());
@@ -32,7 +34,7 @@ std::optional<double> spread_of_solution(data::Map& map, const PreparedBundle& b
         points[i] = p->position();
         p->set_position(ba.points[i]);
     }
-    const auto spread = floor_spread(map);
+    const auto spread = floor_spread(map, segment);
     for (std::size_t i = 0; i < bundle.cameras.size(); ++i)
         map.keyframe(bundle.cameras[i])->set_world_to_camera(poses[i]);
     for (std::size_t i = 0; i < bundle.points.size(); ++i)
@@ -61,7 +63,7 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
     const optimize::BaOptions solve{.iterations = options.iterations};
-    std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map);
+    std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map, options.segment);
     if (!prepared || !solve_bundle(context, *prepared, solve))
         return result;
     PreparedBundle chosen = std::move(*prepared);
@@ -70,10 +72,10 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
         keep_only_outliers(chosen);
         SlamContext other_context = context;
         other_context.aligned_sigma = options.candidate_sigma;
-        std::optional<PreparedBundle> other = prepare_global_bundle(other_context, map);
+        std::optional<PreparedBundle> other = prepare_global_bundle(other_context, map, options.segment);
         if (other && solve_bundle(other_context, *other, solve)) {
-            result.spread_default = spread_of_solution(map, chosen);
-            result.spread_candidate = spread_of_solution(map, *other);
+            result.spread_default = spread_of_solution(map, chosen, options.segment);
+            result.spread_candidate = spread_of_solution(map, *other, options.segment);
             if (prefers_candidate(result, options.default_margin)) {
                 chosen = std::move(*other);
                 result.aligned_sigma = options.candidate_sigma;

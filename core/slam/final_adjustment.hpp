@@ -45,6 +45,9 @@ struct FinalAdjustmentOptions {
     // The default solution is kept only when the candidate's floor drifts more than this many
     // times the default's (RecorderOptions::final_candidate_margin says why); 1 = the more level.
     double default_margin = 1;
+    // The keyframes and points of this map segment only, its first keyframe fixed (a recording whose
+    // parts never met adjusts each in its own coordinates); -1: the whole map.
+    int segment = -1;
 };
 
 // Adjusts every keyframe and point (the first keyframe fixed), once with context.aligned_sigma and,

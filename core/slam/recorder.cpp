@@ -156,29 +156,36 @@ void Recorder::merge_segments(data::KeyframeId id) {
     merges_.fetch_add(1);
 }
 
-void Recorder::keep_one_segment() {
+void Recorder::settle_segments() {
     std::map<int, std::size_t> sizes;
     for (data::KeyframeId id : map_.keyframes_in_order())
         ++sizes[map_.keyframe(id)->segment()];
     const std::set<int>& abandoned = tracker_.abandoned_segments();
-    int kept = -1;
+    int largest = -1;
     std::size_t most = 0;
     for (const auto& [segment, n] : sizes) {
         if (!abandoned.count(segment) && n > most) {
             most = n;
-            kept = segment;
+            largest = segment;
         }
     }
     segments_.abandoned = static_cast<int>(abandoned.size());
+    segments_.largest = std::max(largest, 0);
+    std::set<int> dropped;
     for (const auto& [segment, n] : sizes) {
-        if (segment == kept)
+        if (segment == largest)
             continue;
+        if (abandoned.count(segment) == 0 && options_.keep_unjoined_segments) {
+            ++segments_.unjoined;
+            continue;
+        }
         if (!abandoned.count(segment))
             ++segments_.dropped;
+        dropped.insert(segment);
         map_.erase_segment(segment);
     }
     for (FrameRecord& f : frames_) {
-        if (f.state != TrackingState::ok || f.segment == kept)
+        if (f.state != TrackingState::ok || !dropped.count(f.segment))
             continue;
         const bool young = abandoned.count(f.segment) > 0;
         f.state = TrackingState::lost;
@@ -199,15 +206,29 @@ void Recorder::finish() {
     }
     {
         auto lock = map_.lock();
-        keep_one_segment();
+        settle_segments();
         mapper_.release_views();
         // One Ceres thread: on the 810-frame route's final map two threads took 6.0-6.1 s
         // against 4.9-5.0 s for one (2 runs each, same map).
-        if (options_.final_global_bundle_adjustment)
-            final_adjustment_ =
-                final_bundle_adjustment(ctx_, map_,
-                                        {.candidate_sigma = options_.final_candidate_aligned_sigma,
-                                         .default_margin = options_.final_candidate_margin});
+        if (options_.final_global_bundle_adjustment) {
+            // Each segment in its own coordinates; the largest one's choice is reported.
+            std::set<int> segments;
+            for (data::KeyframeId id : map_.keyframes_in_order())
+                segments.insert(map_.keyframe(id)->segment());
+            const bool several = segments.size() > 1;
+            double seconds = 0;
+            for (int segment : segments) {
+                const FinalAdjustment done =
+                    final_bundle_adjustment(ctx_, map_,
+                                            {.candidate_sigma = options_.final_candidate_aligned_sigma,
+                                             .default_margin = options_.final_candidate_margin,
+                                             .segment = several ? segment : -1});
+                seconds += done.seconds;
+                if (segment == segments_.largest || !several)
+                    final_adjustment_ = done;
+            }
+            final_adjustment_.seconds = seconds;
+        }
         refine_frame_poses();
     }
 }
@@ -301,11 +322,11 @@ std::size_t Recorder::refined_frames() const {
         std::count_if(frames_.begin(), frames_.end(), [](const FrameRecord& f) { return f.refined; }));
 }
 
-std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory() const {
+std::vector<std::pair<Timestamp, Eigen::Isometry3d>> Recorder::trajectory(int segment) const {
     auto lock = map_.lock();
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> out;
     for (const FrameRecord& f : frames_) {
-        if (f.state != TrackingState::ok)
+        if (f.state != TrackingState::ok || (segment >= 0 && f.segment != segment))
             continue;
         // Through the reference's final pose, or its anchor's if it was culled (Map::retire_keyframe).
         const std::optional<Eigen::Isometry3d> ref = map_.keyframe_pose(f.reference);

@@ -91,6 +91,10 @@ struct RecorderOptions {
     // their places are seen again (TrackerOptions::new_segment_after_frames, MapMerger).
     bool new_segments = true;
     bool merge_segments = true;
+    // Segments that never joined the route are kept, each in its own coordinates, and the saved
+    // map has a gap between them (session::route_plan); false keeps only the largest, as before
+    // the map file could hold them (the frames of the others lose their pose).
+    bool keep_unjoined_segments = true;
 };
 
 // What became of the recording's map segments (valid after finish()).
@@ -98,9 +102,14 @@ struct SegmentReport {
     int started = 1;    // segments initialized (the first included)
     int merged = 0;     // joined to an earlier one
     int abandoned = 0;  // failed young: lost within their first keyframes
-    // Never joined: the map keeps the largest segment; the frames of the others lose their pose.
+    // Never joined, kept apart in the map (RecorderOptions::keep_unjoined_segments): the route
+    // has a gap before each.
+    int unjoined = 0;
+    // Never joined and dropped (keep_unjoined_segments off): the frames of those lose their pose.
     int dropped = 0;
     std::size_t frames_dropped = 0;
+    // The segment with the most keyframes (its coordinates are the map's, when it has several).
+    int largest = 0;
 };
 
 struct FrameRecord {
@@ -148,8 +157,10 @@ class Recorder {
     // What the final adjustment chose (valid after finish()).
     const FinalAdjustment& final_adjustment() const { return final_adjustment_; }
     const SlamContext& context() const { return ctx_; }
-    // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose.
-    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory() const;
+    // Camera-to-world pose of every tracked frame, through its reference keyframe's final pose;
+    // of the frames of one map segment only when `segment` is not -1 (segments that never met
+    // have coordinates of their own: SegmentReport).
+    std::vector<std::pair<Timestamp, Eigen::Isometry3d>> trajectory(int segment = -1) const;
     std::vector<std::pair<Timestamp, Eigen::Isometry3d>> keyframe_trajectory() const;
 
   private:
@@ -160,7 +171,7 @@ class Recorder {
     bool accepts_keyframe() const;             // whether mapping can take a keyframe now
     void refine_frame_poses();                 // finish(), with the map lock held
     void merge_segments(data::KeyframeId id);  // mapping, after the keyframe is mapped
-    void keep_one_segment();                   // finish(): the segments never joined are dropped
+    void settle_segments();                    // finish(): young failed segments (and maybe unjoined) dropped
 
     SlamContext ctx_;
     RecorderOptions options_;

@@ -47,3 +47,6 @@ target_compile_definitions(test_linked_libraries PRIVATE BLINDNAV_EXE="$<TARGET_
 add_dependencies(test_linked_libraries blindnav blindnavd)
 blindnav_test(test_slam_recovery integration SOURCES test_slam_recovery.cpp
               LIBS blindnav_slam blindnav_eval blindnav_io blindnav_camera)
+blindnav_test(test_route_gap integration SOURCES test_route_gap.cpp
+              LIBS blindnav_test_routes blindnav_session blindnav_slam blindnav_sim blindnav_eval blindnav_place
+                   blindnav_mapfile blindnav_guidance opencv_imgproc)

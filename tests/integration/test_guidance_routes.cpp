@@ -208,6 +208,58 @@ TEST(CuePolicy, TheMostUrgentWinsAndNothingPilesUp) {
     EXPECT_EQ(found->kind, guidance::CueKind::relocalized);
 }
 
+// At a gap of the route guidance pauses: said once at once (over a turn cue still playing), then
+// reminded every 15 s; never "position lost", which would tell the user to stop where they are
+// meant to walk on with help; and "next part found" once the pose is back on the route.
+TEST(CuePolicy, AGapInTheRouteIsSaidOnceThenRemindedNeverCalledLost) {
+    guidance::Guide guide(guidance::Route({{0, 0}, {0, 5}, {0, 10}}), guidance::GroundFrame::world_y_up());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(1, 0, 0));  // facing away from the route
+    pose.translation() = Eigen::Vector3d(0, 1.6, 2.0);
+    const auto facing_off = guide.update(pose, guidance::PoseQuality::trusted);
+    guidance::CuePolicy cues;
+    std::optional<guidance::Cue> turn;
+    for (int i = 0; i < 10 && !turn; ++i)
+        turn = cues.update(i / 30.0, guidance::PoseQuality::trusted, facing_off, std::nullopt);
+    ASSERT_TRUE(turn.has_value());
+    EXPECT_EQ(turn->kind, guidance::CueKind::turn);
+
+    guidance::Guidance gap;
+    gap.at_gap = true;
+    const double t0 = turn->t + 0.05;
+    const auto first = cues.update(t0, guidance::PoseQuality::lost, gap, std::nullopt);
+    ASSERT_TRUE(first.has_value());
+    EXPECT_EQ(first->kind, guidance::CueKind::gap);
+    EXPECT_EQ(first->text, "The route has a gap here. Guidance pauses until the next part.");
+    int said = 0;
+    for (double t = t0 + 0.1; t < t0 + 14.9; t += 1 / 30.0) {
+        const auto quiet = cues.update(t, guidance::PoseQuality::lost, gap, std::nullopt);
+        said += quiet.has_value();
+    }
+    EXPECT_EQ(said, 0) << "nothing between the reminders, and never \"position lost\"";
+    const auto reminder = cues.update(t0 + 15.0, guidance::PoseQuality::lost, gap, std::nullopt);
+    ASSERT_TRUE(reminder.has_value());
+    EXPECT_EQ(reminder->kind, guidance::CueKind::gap);
+    EXPECT_EQ(reminder->text, "Gap in the route. Guidance paused.");
+    // An obstacle still wins over the reminder.
+    const auto obstacle = cues.update(t0 + 30.0, guidance::PoseQuality::low_confidence, gap,
+                                      guidance::ObstacleWarning{"person", 1.5});
+    ASSERT_TRUE(obstacle.has_value());
+    EXPECT_EQ(obstacle->kind, guidance::CueKind::obstacle);
+
+    // The next part: localized on its route.
+    pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+    const auto back = cues.update(t0 + 40.0, guidance::PoseQuality::trusted,
+                                  guide.update(pose, guidance::PoseQuality::trusted), std::nullopt);
+    ASSERT_TRUE(back.has_value());
+    EXPECT_EQ(back->kind, guidance::CueKind::relocalized);
+    EXPECT_EQ(back->text, "Next part of the route found");
+    // Lost later in that part is lost again, said at once.
+    const auto lost = cues.update(t0 + 50.0, guidance::PoseQuality::lost, guidance::Guidance{}, std::nullopt);
+    ASSERT_TRUE(lost.has_value());
+    EXPECT_EQ(lost->kind, guidance::CueKind::lost);
+}
+
 // Obstacles: the repeat interval keeps one obstacle from being said over and over, but another one
 // is said at once, and so is the same one when it has come to half the distance it was said at.
 TEST(CuePolicy, ANewObstacleIsSaidAtOnceTheSameOneNotRepeated) {

@@ -117,6 +117,7 @@ void expect_one_map(const Outcome& o, const char* what) {
               << ", ATE " << 100 * o.ate_share << " %\n";
     EXPECT_EQ(o.dark_posed, 0u) << "a black frame got a pose";
     EXPECT_EQ(o.segments.dropped, 0) << "part of the walk was left out of the map";
+    EXPECT_EQ(o.segments.unjoined, 0) << "part of the walk was mapped apart, never joined";
     EXPECT_GE(static_cast<double>(o.posed), 0.95 * static_cast<double>(o.frames));
     EXPECT_LE(o.ate_share, 0.003);
 }

@@ -56,13 +56,15 @@ TEST(SavedSentence, SaysTheLengthAndWarnsWhenTheMapNeedsVerifying) {
     EXPECT_NE(no_floor.find("verify it before use"), std::string::npos) << no_floor;
     EXPECT_EQ(no_floor.find("metre"), std::string::npos) << no_floor;
 
-    // Part of the walk mapped in a segment never joined to the route: the helper is told to walk
-    // it again; under a second, nothing is said.
-    const std::string gap = saved_sentence("route-3", 24.4, 0.02, 4.6);
-    EXPECT_NE(gap.find("24 metres."), std::string::npos) << gap;
-    EXPECT_NE(gap.find("4 seconds of the walk could not be joined: record it again."), std::string::npos)
-        << gap;
-    EXPECT_EQ(saved_sentence("route-3", 24.4, 0.02, 0.5), good);
+    // Part of the walk mapped in a segment never joined to the route: the helper hears where the
+    // gap is, after the length; without a metric length, how many gaps there are.
+    const std::string gap = saved_sentence("route-3", 24.4, 0.02,
+                                           {"The route has a gap after 7 metres: walk that part again."}, 1);
+    EXPECT_EQ(gap, good + " The route has a gap after 7 metres: walk that part again.") << gap;
+    const std::string unscaled = saved_sentence("route-3", std::nullopt, 0, {}, 2);
+    EXPECT_NE(unscaled.find("floor was not found"), std::string::npos) << unscaled;
+    EXPECT_NE(unscaled.find("The route has 2 gaps: record it again."), std::string::npos) << unscaled;
+    EXPECT_EQ(saved_sentence("route-3", 24.4, 0.02, {}, 0), good);
 }
 
 TEST(DaemonConfig, MinimalFileGetsDefaultsAndResolvedPaths) {

@@ -9,11 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/error.hpp"
 #include "core/common/sim3.hpp"
 #include "core/feature/features.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/geometry/polyline.hpp"
 #include "core/guidance/floor_fit.hpp"
+#include "core/guidance/map_scale.hpp"
 #include "core/session/route_session.hpp"
 #include "core/session/verification.hpp"
 
@@ -30,6 +32,10 @@ struct CorridorSpec {
     double second_half_scale = 1.0;    // the map's scale after half the route, against the first half
     double last_quarter_drop = 0;      // metres: the map's last quarter lies this much lower
     bool keyframes_see_ahead = false;  // link the points 2.7-6 m ahead to each keyframe
+    // A recording whose tracking was lost for good between these arc lengths (metres; equal: none):
+    // no keyframe there, and the keyframes after it are a second map segment, with coordinates
+    // and a scale of their own (second_segment_to_map), as a segment that never met the first.
+    double gap_from = 0, gap_to = 0;
 };
 
 // World (y up, metres) into the map frame: scale 1/3.7, an arbitrary rotation and offset.
@@ -38,6 +44,15 @@ Sim3 world_to_map() {
     t.scale = 1 / 3.7;
     t.rotation = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -1, 0.5).normalized()).toRotationMatrix();
     t.translation = Eigen::Vector3d(2, -5, 1);
+    return t;
+}
+
+// The second segment's map frame: another scale, rotation and offset.
+Sim3 second_segment_to_map() {
+    Sim3 t;
+    t.scale = 1 / 1.9;
+    t.rotation = Eigen::AngleAxisd(-1.9, Eigen::Vector3d(-0.2, 1, 0.4).normalized()).toRotationMatrix();
+    t.translation = Eigen::Vector3d(-7, 3, 0.5);
     return t;
 }
 
@@ -66,6 +81,8 @@ class Corridor {
         std::vector<std::vector<std::pair<std::size_t, std::size_t>>> sightings(
             points.size());  // keyframe, feature
         for (double s = 0; s <= path_.length(); s += 0.25) {
+            if (s >= spec.gap_from && s < spec.gap_to)
+                continue;  // tracking lost: no keyframe
             const Eigen::Vector2d g = path_.point_at(s), d = path_.direction_at(s);
             const double pitch = -8 * M_PI / 180;
             const Eigen::Vector3d forward(d.x() * std::cos(pitch), std::sin(pitch), d.y() * std::cos(pitch));
@@ -97,6 +114,10 @@ class Corridor {
     static double true_scale() { return 1 / world_to_map().scale; }
     // The map's "up", which the fit should find.
     static Eigen::Vector3d true_up() { return world_to_map().rotation * Eigen::Vector3d::UnitY(); }
+    // Metres per map unit in the second segment.
+    static double second_segment_scale() { return 1 / second_segment_to_map().scale; }
+    // Seconds of the recording per metre walked (a keyframe every 0.25 m, 8 frames at 30 fps).
+    static double seconds_per_metre() { return 4 * 8 / 30.0; }
 
   private:
     // A drifting map: past half the route, everything shrinks about the half-way point.
@@ -110,26 +131,44 @@ class Corridor {
         }
         return world_to_map().apply(p);
     }
+    bool after_gap(double s) const { return spec_.gap_to > spec_.gap_from && s >= spec_.gap_to; }
+    // Into the second segment's frame: from the first map frame's world, as if the same walk.
+    static Eigen::Vector3d second_segment(const Eigen::Vector3d& in_first_map) {
+        return second_segment_to_map().apply(world_to_map().inverse().apply(in_first_map));
+    }
     void add_keyframe(double s, const Eigen::Isometry3d& camera_to_world, feature::Features features) {
-        const Sim3 t = world_to_map();
+        const bool second = after_gap(s);
+        const Sim3 t = second ? second_segment_to_map() : world_to_map();
         Eigen::Isometry3d in_map = Eigen::Isometry3d::Identity();
         in_map.linear() = t.rotation * camera_to_world.linear();
         in_map.translation() = to_map(s, camera_to_world.translation());
-        keyframes_.push_back(map_.add_keyframe(frames_, Timestamp::from_seconds(frames_ / 30.0),
-                                               std::move(features), in_map.inverse(), 640, 480)
-                                 .id());
+        if (second)
+            in_map.translation() = second_segment(in_map.translation());
+        const double stamp = (s / 0.25) * 8 / 30.0;  // the walk's clock runs on through the gap
+        data::Keyframe& kf = map_.add_keyframe(frames_, Timestamp::from_seconds(stamp), std::move(features),
+                                               in_map.inverse(), 640, 480);
+        kf.set_segment(second ? 1 : 0);
+        keyframes_.push_back(kf.id());
+        keyframe_s_.push_back(s);
         frames_ += 8;
     }
-    // Mapped by the keyframe 3 m before it, as a camera looking down the path first sees the floor.
+    // Mapped by the keyframe 3 m before it, as a camera looking down the path first sees the floor
+    // (the last one before, where that fell in a gap), and in that keyframe's segment.
     data::PointId add_point(double s, const Eigen::Vector3d& world) {
-        const auto k = static_cast<std::size_t>(std::max(0.0, s - 3.0) / 0.25);
-        return map_.add_point(to_map(s, world), keyframes_[std::min(k, keyframes_.size() - 1)]).id();
+        std::size_t k = 0;
+        while (k + 1 < keyframe_s_.size() && keyframe_s_[k + 1] <= std::max(0.0, s - 3.0))
+            ++k;
+        Eigen::Vector3d p = to_map(s, world);
+        if (after_gap(keyframe_s_[k]))
+            p = second_segment(p);
+        return map_.add_point(p, keyframes_[k]).id();
     }
 
     CorridorSpec spec_;
     geometry::Polyline2d path_;
     data::Map map_;
     std::vector<data::KeyframeId> keyframes_;
+    std::vector<double> keyframe_s_;  // arc length of each
     std::uint64_t frames_ = 0;
 };
 
@@ -208,10 +247,11 @@ TEST(FloorFit, NoFloorPointsNoFloor) {
 // no floor at all; either fault makes the verdict "not good enough", whatever the walk.
 TEST(MapGeometryProblems, VerifySaysWhenTheScaleDriftsOrTheFloorIsMissing) {
     const Corridor level({.path = kLPath, .floor_points = 800, .wall_points = 8000});
-    std::optional<session::RouteGeometry> geometry;
-    EXPECT_TRUE(session::geometry_problems(level.map(), kEyeHeight, std::nullopt, &geometry).empty());
-    ASSERT_TRUE(geometry.has_value());
-    EXPECT_NEAR(geometry->frame.metres_per_unit() / Corridor::true_scale(), 1.0, 0.01);
+    std::optional<session::RoutePlan> plan;
+    EXPECT_TRUE(session::geometry_problems(level.map(), kEyeHeight, std::nullopt, &plan).empty());
+    ASSERT_TRUE(plan.has_value());
+    ASSERT_EQ(plan->legs.size(), 1u);
+    EXPECT_NEAR(plan->legs[0].geometry.frame.metres_per_unit() / Corridor::true_scale(), 1.0, 0.01);
 
     const Corridor drifting(
         {.path = kLPath, .floor_points = 800, .wall_points = 8000, .second_half_scale = 0.88});
@@ -232,6 +272,104 @@ TEST(MapGeometryProblems, VerifySaysWhenTheScaleDriftsOrTheFloorIsMissing) {
     const session::Verdict verdict = tally.verdict();
     EXPECT_FALSE(verdict.usable);
     EXPECT_NE(std::find(verdict.problems.begin(), verdict.problems.end(), drift[0]), verdict.problems.end());
+}
+
+// A route whose recording lost track for good between 7 and 12 m along a 23 m corridor and went on
+// in a segment of its own that never met the first: the route is guided in two legs, each levelled
+// and scaled by the eye height over its own floor, and the gap is said where it is.
+const std::vector<Eigen::Vector2d> kLongPath{{0, 0}, {0, 14}, {-9, 14}};
+constexpr double kGapFrom = 7, kGapTo = 12;
+
+TEST(RoutePlan, APartMappedApartIsALegOfItsOwnWithTheGapBetween) {
+    const Corridor gapped({.path = kLongPath,
+                           .floor_points = 1200,
+                           .wall_points = 9000,
+                           .gap_from = kGapFrom,
+                           .gap_to = kGapTo});
+    const session::RoutePlan plan = session::route_plan(gapped.map(), kEyeHeight, false, "gapped");
+    ASSERT_EQ(plan.legs.size(), 2u);
+    EXPECT_EQ(plan.gaps(), 1u);
+    EXPECT_EQ(session::route_gaps(gapped.map()), 1u);
+    EXPECT_EQ(plan.legs[0].segment, 0);
+    EXPECT_EQ(plan.legs[1].segment, 1);
+    // Each part in metres, whatever its map's scale (the keyframes end 0.25 m short of the gap).
+    EXPECT_NEAR(plan.legs[0].geometry.frame.metres_per_unit() / Corridor::true_scale(), 1.0, 0.02);
+    EXPECT_NEAR(plan.legs[1].geometry.frame.metres_per_unit() / Corridor::second_segment_scale(), 1.0, 0.02);
+    EXPECT_NEAR(plan.legs[0].geometry.route.length(), kGapFrom - 0.25, 0.3);
+    EXPECT_NEAR(plan.legs[1].geometry.route.length(), 23 - kGapTo, 0.6);  // the corner is smoothed
+    EXPECT_DOUBLE_EQ(plan.legs[1].start_m, plan.legs[0].geometry.route.length());
+    EXPECT_NEAR(plan.legs[1].gap_before_s, (kGapTo - kGapFrom + 0.25) * Corridor::seconds_per_metre(), 0.01);
+    // The second leg's turn is where the corridor turns, 2 m into it, and turns as the corridor
+    // recorded in one piece does (the second segment's frame is mirrored by nothing).
+    const Corridor whole({.path = kLongPath, .floor_points = 1200, .wall_points = 9000});
+    const guidance::Route one = session::route_geometry(whole.map(), kEyeHeight, false, "whole").route;
+    ASSERT_EQ(one.turn_points().size(), 1u);
+    ASSERT_EQ(plan.legs[1].geometry.route.turn_points().size(), 1u);
+    EXPECT_NEAR(plan.legs[1].geometry.route.turn_points()[0].s, 14 - kGapTo, 0.5);
+    // (Within 10 degrees: the leg comes to the corner along 2 m only, a fifth of the whole.)
+    EXPECT_NEAR(plan.legs[1].geometry.route.turn_points()[0].angle_deg, one.turn_points()[0].angle_deg, 10);
+    EXPECT_GT(std::abs(one.turn_points()[0].angle_deg), 60);
+    EXPECT_TRUE(plan.legs[0].geometry.route.turn_points().empty());
+
+    const auto sentences = session::gap_sentences(plan);
+    ASSERT_EQ(sentences.size(), 1u);
+    EXPECT_EQ(sentences[0], "The route has a gap after 7 metres: walk that part again.");
+    // Verify names it among the map's problems; the one-part route_geometry refuses the map.
+    const auto problems = session::geometry_problems(gapped.map(), kEyeHeight, std::nullopt);
+    ASSERT_EQ(problems.size(), 1u) << problems[0];
+    EXPECT_EQ(problems[0], "the route has a gap after 7 metres: walk that part again");
+    EXPECT_THROW(session::route_geometry(gapped.map(), kEyeHeight, false, "gapped"), Error);
+
+    // Walked the other way: the second part first, the gap after its 11 metres.
+    const session::RoutePlan back = session::route_plan(gapped.map(), kEyeHeight, true, "gapped");
+    ASSERT_EQ(back.legs.size(), 2u);
+    EXPECT_EQ(back.legs[0].segment, 1);
+    EXPECT_DOUBLE_EQ(back.legs[0].geometry.route.length(), plan.legs[1].geometry.route.length());
+    EXPECT_DOUBLE_EQ(back.legs[1].gap_before_s, plan.legs[1].gap_before_s);
+    EXPECT_NEAR((back.legs[0].geometry.route.start() - plan.legs[1].geometry.route.end()).norm(), 0, 1e-9);
+    EXPECT_EQ(session::gap_sentences(back)[0],
+              "The route has a gap after " +
+                  std::to_string(std::lround(plan.legs[1].geometry.route.length())) +
+                  " metres: walk that part again.");
+}
+
+// A scale measured between two places is in one segment's units: check points across the gap are
+// refused, and a stored scale does not scale the parts of a route with gaps (the eye height does).
+TEST(RoutePlan, AStoredScaleIsForARouteWithoutGaps) {
+    const Corridor gapped({.path = kLongPath,
+                           .floor_points = 1200,
+                           .wall_points = 9000,
+                           .gap_from = kGapFrom,
+                           .gap_to = kGapTo});
+    const double per_metre = Corridor::seconds_per_metre();
+    EXPECT_THROW(guidance::scale_from_check_points(gapped.map(), 2 * per_metre, 16 * per_metre, 14.0), Error);
+    const guidance::StoredScale within =  // 6 m apart on the corridor's second leg
+        guidance::scale_from_check_points(gapped.map(), 16 * per_metre, 22 * per_metre, 6.0);
+    EXPECT_NEAR(within.metres_per_unit / Corridor::second_segment_scale(), 1.0, 0.05);
+    const session::RoutePlan plan =
+        session::route_plan(gapped.map(), kEyeHeight, false, "gapped", guidance::explicit_scale(5.0));
+    ASSERT_EQ(plan.legs.size(), 2u);
+    EXPECT_NEAR(plan.legs[0].geometry.frame.metres_per_unit() / Corridor::true_scale(), 1.0, 0.02);
+    EXPECT_NEAR(plan.legs[1].geometry.frame.metres_per_unit() / Corridor::second_segment_scale(), 1.0, 0.02);
+}
+
+// The floor of one segment is fitted to its own keyframes and points: the whole map, two frames
+// mixed, has no single floor at the eye height.
+TEST(RoutePlan, EachSegmentHasItsOwnFloor) {
+    const Corridor gapped({.path = kLongPath,
+                           .floor_points = 1200,
+                           .wall_points = 9000,
+                           .gap_from = kGapFrom,
+                           .gap_to = kGapTo});
+    for (int segment : {0, 1}) {
+        guidance::FloorFitOptions options;
+        options.segment = segment;
+        const auto fit = guidance::fit_floor(gapped.map(), nullptr, options);
+        ASSERT_TRUE(fit.has_value()) << segment;
+        const double scale = segment == 0 ? Corridor::true_scale() : Corridor::second_segment_scale();
+        EXPECT_NEAR(fit->camera_height_units * scale, kEyeHeight, 0.03) << segment;
+        EXPECT_EQ(fit->keyframes, static_cast<int>(gapped.map().keyframes_in_order(segment).size()));
+    }
 }
 
 }  // namespace

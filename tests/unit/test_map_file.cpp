@@ -27,6 +27,7 @@ void expect_same_map(const data::Map& a, const data::Map& b) {
         const data::Keyframe& y = *b.keyframe(id);
         EXPECT_EQ(x.frame_index(), y.frame_index());
         EXPECT_EQ(x.stamp(), y.stamp());
+        EXPECT_EQ(x.segment(), y.segment());
         EXPECT_TRUE(x.world_to_camera().matrix() == y.world_to_camera().matrix());
         ASSERT_EQ(x.features().size(), y.features().size());
         for (std::size_t i = 0; i < x.features().size(); ++i) {
@@ -240,6 +241,42 @@ TEST_F(MapFileTest, AncillarySectionsAreKeptAndUnknownCriticalOnesRefused) {
     EXPECT_EQ(loaded.extra_sections, extra);
     const Bytes critical = mapfile::encode(settings_, map_, {{mapfile::tag("XTRA"), Bytes{1}}});
     EXPECT_NE(decode_error(critical).find("XTRA"), std::string::npos);
+}
+
+// A map whose recording left parts that never met keeps each keyframe's segment, in a critical
+// section that older readers refuse (they would join the parts across the gap); a map of one
+// segment is written without it, as before.
+TEST_F(MapFileTest, SegmentsOfARouteInPartsRoundTripAndAreValidated) {
+    EXPECT_EQ(section_body(bytes_, "SGMT"), 0u) << "a map of one segment has no segment section";
+    const auto order = map_.keyframes_in_order();
+    for (std::size_t k = order.size() / 2; k < order.size(); ++k)
+        map_.keyframe(order[k])->set_segment(3);
+    const Bytes parts = mapfile::encode(settings_, map_);
+    ASSERT_NE(section_body(parts, "SGMT"), 0u);
+    const mapfile::RouteMap loaded = mapfile::decode(parts.data(), parts.size(), "mem");
+    expect_same_map(map_, *loaded.map);
+    EXPECT_EQ(loaded.map->keyframes_in_order(3).size(), order.size() - order.size() / 2);
+    EXPECT_EQ(mapfile::encode(loaded.settings, *loaded.map), parts);
+
+    Bytes negative = parts;
+    const std::int32_t minus_one = -1;
+    std::memcpy(negative.data() + section_body(parts, "SGMT") + 8, &minus_one, 4);
+    reseal(negative);
+    EXPECT_NE(decode_error(negative).find("negative segment"), std::string::npos) << decode_error(negative);
+
+    Bytes short_count = parts;
+    const std::uint64_t fewer = order.size() - 1;
+    std::memcpy(short_count.data() + section_body(parts, "SGMT"), &fewer, 8);
+    reseal(short_count);
+    EXPECT_NE(decode_error(short_count).find("SGMT"), std::string::npos) << decode_error(short_count);
+
+    // Twice: the second is an unknown critical section.
+    const std::size_t at = section_body(parts, "SGMT") - 12;
+    Bytes twice = parts;
+    twice.insert(twice.end(), parts.begin() + static_cast<std::ptrdiff_t>(at), parts.end());
+    reseal(twice);
+    EXPECT_NE(decode_error(twice).find("unexpected critical section 'SGMT'"), std::string::npos)
+        << decode_error(twice);
 }
 
 TEST_F(MapFileTest, DroppingUnmatchedFeaturesKeepsEveryLinkAndShrinksTheFile) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -141,9 +142,27 @@ nlohmann::ordered_json record_once(const Sequence& s, int run, const EvalSequenc
                       << (f.note.empty() ? "" : " (" + f.note + ")") << "\n";
         last = f.state;
     }
+    // Parts that never met have coordinates of their own: each is aligned to the truth by itself,
+    // and the error is over all of their frames.
+    const slam::SegmentReport& seg = recorder.segments();
+    std::set<int> parts;
+    for (const slam::FrameRecord& f : recorder.frames()) {
+        if (f.state == slam::TrackingState::ok)
+            parts.insert(f.segment);
+    }
     io::Trajectory estimate;
-    for (const auto& [stamp, pose] : recorder.trajectory())
-        estimate.push_back({stamp.seconds(), pose});
+    std::vector<double> errors;
+    for (int part : parts) {
+        io::Trajectory piece;
+        for (const auto& [stamp, pose] : recorder.trajectory(parts.size() > 1 ? part : -1))
+            piece.push_back({stamp.seconds(), pose});
+        if (piece.size() >= 3) {
+            const eval::AteResult ate = eval::absolute_trajectory_error(s.truth, piece, {});
+            errors.insert(errors.end(), ate.errors.begin(), ate.errors.end());
+        }
+        if (part == seg.largest || parts.size() == 1)
+            estimate = piece;  // the trajectory file: one set of coordinates
+    }
     if (!a.traj_dir.empty())
         io::write_tum(a.traj_dir + "/" + s.name + "_run" + std::to_string(run) + "_est.txt", estimate);
     const std::size_t frames = recorder.frames().size() - dark_frames;
@@ -162,17 +181,14 @@ nlohmann::ordered_json record_once(const Sequence& s, int run, const EvalSequenc
         j["blackout"] = {{"from_s", dark_from - t0}, {"frames", dark_frames}, {"posed", dark_posed}};
     j["keyframes"] = recorder.map().keyframe_count();
     j["loops"] = recorder.loops();
-    const slam::SegmentReport& seg = recorder.segments();
-    j["segments"] = {{"started", seg.started},
-                     {"merged", seg.merged},
-                     {"abandoned", seg.abandoned},
-                     {"dropped", seg.dropped},
-                     {"frames_dropped", seg.frames_dropped}};
+    j["segments"] = {{"started", seg.started},     {"merged", seg.merged},
+                     {"abandoned", seg.abandoned}, {"unjoined", seg.unjoined},
+                     {"dropped", seg.dropped},     {"frames_dropped", seg.frames_dropped}};
     j["length_m"] = s.length_m;
-    if (estimate.size() >= 3) {
-        const eval::AteResult ate = eval::absolute_trajectory_error(s.truth, estimate, {});
-        j["ate_m"] = ate.stats.rmse;
-        j["ate_percent"] = 100 * ate.stats.rmse / s.length_m;
+    if (!errors.empty()) {
+        const double rmse = eval::summarize(errors).rmse;
+        j["ate_m"] = rmse;
+        j["ate_percent"] = 100 * rmse / s.length_m;
     } else {
         j["ate_m"] = nullptr;
         j["ate_percent"] = nullptr;

@@ -48,19 +48,27 @@ void run(const NavigateArgs& a) {
         std::cerr << "navigate: obstacle detector " << name << ", every " << a.detect_every << " frames\n";
     }
     const auto loaded = session::load_map(a.map, camera::load_camera_settings(a.camera));
-    session::RouteGeometry geometry =
-        session::route_geometry(*loaded->file.map, a.eye_height, a.reverse, a.map, loaded->scale);
-    const double metres_per_unit = geometry.frame.metres_per_unit();
-    const std::string scale_source = geometry.scale_source;
+    session::RoutePlan plan =
+        session::route_plan(*loaded->file.map, a.eye_height, a.reverse, a.map, loaded->scale);
+    for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+        const session::RouteLeg& leg = plan.legs[k];
+        const guidance::Route& route = leg.geometry.route;
+        std::cerr << "navigate: "
+                  << (plan.legs.size() > 1 ? "part " + std::to_string(k + 1) + " of the route"
+                                           : std::string("route"))
+                  << ": " << route.length() << " m, " << route.turns().points().size() - 2
+                  << " turn points, scale " << leg.geometry.frame.metres_per_unit() << " m per map unit ("
+                  << leg.geometry.scale_source << ")\n";
+    }
+    for (const std::string& gap : session::gap_sentences(plan))
+        std::cerr << "navigate: " << gap << " Guidance pauses there until the next part is found.\n";
+    const double route_m = plan.mapped_length_m();
     session::NavigationOptions options;
     options.guide.method = a.method == "paper" ? guidance::StepMethod::paper : guidance::StepMethod::heading;
     options.warn_distance_m = a.warn_m;
     options.cues.directions = *guidance::direction_words_from(a.directions);  // checked by CLI11
     options.with_detections = detector != nullptr;
-    session::NavigationSession navigation(*loaded, std::move(geometry), options);
-    const guidance::Route& route = navigation.guide().route();
-    std::cerr << "navigate: route of " << route.length() << " m, " << route.turns().points().size() - 2
-              << " turn points, scale " << metres_per_unit << " m per map unit (" << scale_source << ")\n";
+    session::NavigationSession navigation(*loaded, std::move(plan), options);
 
     std::ofstream events;
     if (!a.events_out.empty()) {
@@ -96,7 +104,7 @@ void run(const NavigateArgs& a) {
         trusted += s.quality == guidance::PoseQuality::trusted;
         arrived = arrived || s.guidance.arrived;
         if (events)
-            events << session::frame_event(s, metres_per_unit).dump() << "\n";
+            events << session::frame_event(s, navigation.ground().metres_per_unit()).dump() << "\n";
         if (s.cue) {
             ++cue_counts[guidance::to_string(s.cue->kind)];
             std::cerr << "navigate: " << img->t << " s: \"" << s.cue->text << "\" ("
@@ -110,7 +118,8 @@ void run(const NavigateArgs& a) {
     nlohmann::ordered_json j;
     j["frames"] = frames;
     j["guided"] = trusted;
-    j["route_m"] = route.length();
+    j["route_m"] = route_m;
+    j["gaps"] = navigation.plan().gaps();
     j["arrived"] = arrived;
     j["cues"] = cue_counts;
     j["fps"] = seconds > 0 ? frames / seconds : 0;

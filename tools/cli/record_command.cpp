@@ -16,6 +16,7 @@
 #include "core/io/image_sequence.hpp"
 #include "core/io/trajectory_io.hpp"
 #include "core/session/recording.hpp"
+#include "core/session/route_session.hpp"
 #include "core/slam/aligned_error_model.hpp"
 #include "core/slam/recorder.hpp"
 #include "tools/cli/commands.hpp"
@@ -28,6 +29,7 @@ namespace {
 struct RecordArgs {
     std::string camera, images, map_out, traj_out, kf_traj_out;
     double fps = 0;
+    double eye_height = 1.6;  // only to say in metres where the route has a gap
     bool sequential = false;
     bool no_loop_closing = false;
     bool real_time = false;
@@ -118,9 +120,26 @@ void run(const RecordArgs& a) {
         std::cerr << "record: warning: " << segments.dropped
                   << " map segment(s) never joined the route: " << segments.frames_dropped
                   << " frames are left out of the map (the route has a gap there: record it again)\n";
+    if (segments.unjoined > 0) {
+        std::cerr << "record: warning: " << segments.unjoined
+                  << " map segment(s) never joined the route; the map keeps the route in parts\n";
+        try {
+            for (const std::string& gap : session::gap_sentences(
+                     session::route_plan(recorder.map(), a.eye_height, false, "the recording")))
+                std::cerr << "record: " << gap << "\n";
+        } catch (const Error& e) {
+            std::cerr << "record: " << session::route_gaps(recorder.map())
+                      << " gap(s) in the route, where is unknown: " << e.what() << "\n";
+        }
+        if (!a.traj_out.empty())
+            std::cerr << "record: " << a.traj_out << " holds the frames of the largest part only (the others "
+                      << "have coordinates of their own)\n";
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // One set of coordinates per file: those of the largest segment when the parts never met.
     if (!a.traj_out.empty())
-        io::write_tum(a.traj_out, to_trajectory(recorder.trajectory()));
+        io::write_tum(a.traj_out,
+                      to_trajectory(recorder.trajectory(segments.unjoined > 0 ? segments.largest : -1)));
     if (!a.kf_traj_out.empty())
         io::write_tum(a.kf_traj_out, to_trajectory(recorder.keyframe_trajectory()));
     std::uintmax_t map_bytes = 0;
@@ -139,11 +158,9 @@ void run(const RecordArgs& a) {
     j["keyframes"] = recorder.map().keyframe_count();
     j["map_points"] = recorder.map().point_count();
     j["loops"] = recorder.loops();
-    j["segments"] = {{"started", segments.started},
-                     {"merged", segments.merged},
-                     {"abandoned", segments.abandoned},
-                     {"dropped", segments.dropped},
-                     {"frames_dropped", segments.frames_dropped}};
+    j["segments"] = {{"started", segments.started},     {"merged", segments.merged},
+                     {"abandoned", segments.abandoned}, {"unjoined", segments.unjoined},
+                     {"dropped", segments.dropped},     {"frames_dropped", segments.frames_dropped}};
     j["seconds"] = seconds;
     j["fps"] = frames / seconds;
     j["map_bytes"] = map_bytes;
@@ -190,6 +207,9 @@ void add_record_command(CLI::App& app) {
     cmd->add_option("--camera", a->camera, "camera settings (ORB-SLAM or OpenCV YAML)")->required();
     cmd->add_option("--images", a->images, "image sequence (TUM, KITTI, EuRoC, folder or video)")->required();
     cmd->add_option("--map-out", a->map_out, "route map to write");
+    cmd->add_option("--eye-height", a->eye_height,
+                    "camera height above the floor, metres (says gaps in metres)")
+        ->check(CLI::Range(0.5, 2.5));
     cmd->add_option("--traj-out", a->traj_out, "every tracked frame, TUM form (camera-to-world, map frame)");
     cmd->add_option("--kf-traj-out", a->kf_traj_out, "keyframes, TUM form");
     cmd->add_option("--fps", a->fps, "frame rate of a plain image folder");

@@ -42,14 +42,22 @@ void run(const VerifyArgs& a) {
 
     session::VerificationTally tally(map);
     // The map's own faults first: without its floor, or with a drifting scale, no walk makes it usable.
-    std::optional<session::RouteGeometry> geometry;
-    for (std::string& problem : session::geometry_problems(map, a.eye_height, loaded->scale, &geometry))
+    std::optional<session::RoutePlan> plan;
+    for (std::string& problem : session::geometry_problems(map, a.eye_height, loaded->scale, &plan))
         tally.add_map_problem(std::move(problem));
-    if (geometry) {
-        std::cerr << "verify: floor found under " << geometry->floor.local_heights << " of "
-                  << geometry->floor.keyframes << " keyframes; scale " << geometry->frame.metres_per_unit()
-                  << " m per map unit (" << geometry->scale_source << "), drifting by about "
-                  << 100 * geometry->floor.height_spread << " % along the route\n";
+    std::optional<double> spread;
+    if (plan) {
+        for (std::size_t k = 0; k < plan->legs.size(); ++k) {
+            const session::RouteGeometry& g = plan->legs[k].geometry;
+            if (k > 0 && plan->legs[k].segment == plan->legs[k - 1].segment)
+                continue;  // the same floor as the part before
+            std::cerr << "verify: " << (plan->legs.size() > 1 ? "part " + std::to_string(k + 1) + ": " : "")
+                      << "floor found under " << g.floor.local_heights << " of " << g.floor.keyframes
+                      << " keyframes; scale " << g.frame.metres_per_unit() << " m per map unit ("
+                      << g.scale_source << "), drifting by about " << 100 * g.floor.height_spread
+                      << " % along the route\n";
+            spread = std::max(spread.value_or(0), g.floor.height_spread);
+        }
     }
     auto seq = io::open_image_sequence(a.images, {.fps = a.fps > 0 ? a.fps : settings.fps});
     Progress progress("verify");
@@ -112,7 +120,8 @@ void run(const VerifyArgs& a) {
     j["route_coverage"] = tally.route_coverage();
     j["fps"] = seconds > 0 ? tally.frames() / seconds : 0;
     j["median_ms"] = ms.empty() ? 0 : ms[ms.size() / 2];
-    j["scale_spread"] = geometry ? nlohmann::json(geometry->floor.height_spread) : nlohmann::json(nullptr);
+    j["scale_spread"] = spread ? nlohmann::json(*spread) : nlohmann::json(nullptr);
+    j["gaps"] = session::route_gaps(map);
     j["usable"] = verdict.usable;
     std::cout << j.dump() << std::endl;
 }
