@@ -29,6 +29,15 @@ struct Excursion {
     double offset = 1.0;  // metres; > 0 to the right of the direction of travel
 };
 
+// A person looking around while walking: the head turns aside and back in bursts (a glance at a
+// shop window, a check over the shoulder), faster than walking ever turns it.
+struct LookAroundSpec {
+    double every_s = 0;           // mean time between bursts; 0: none
+    double max_yaw_deg = 60;      // each burst turns the head 25 deg to this far, left or right
+    double max_rate_deg_s = 120;  // peak rate of a burst, drawn from half of it to this
+    double max_pitch_deg = 12;    // and tilts it up or down up to this far
+};
+
 struct WalkerSpec {
     std::optional<double> record_speed, navigate_speed;  // m/s; drawn in [1.0, 1.3] when unset
     std::optional<std::vector<Excursion>> excursions;    // navigate pass; drawn when unset
@@ -36,6 +45,11 @@ struct WalkerSpec {
     // Closed routes: both walks go on this far along the first leg after coming back to the start,
     // as a helper recording a loop does so that the end sees what the start saw (0: stop at the start).
     double past_start_m = 0;
+    // Both walks begin facing this far (degrees, > 0 right) from the route's first direction and
+    // turn on the spot towards it at 60 deg/s before walking off, as a helper who starts a
+    // recording and then turns to the route does.
+    double start_turn_deg = 0;
+    LookAroundSpec look_around;
 };
 
 struct SceneSpec {

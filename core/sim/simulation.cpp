@@ -202,6 +202,11 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
         record_plan_.style.speed = *spec_.walker.record_speed;
     record_plan_.eye_height = spec_.eye_height;
     record_plan_.fps = camera_.fps;
+    record_plan_.start_turn_deg = spec_.walker.start_turn_deg;
+    // Glances aside over the whole walk (the walk's length bounds them: a slower walker gets none
+    // past the end), drawn per pass.
+    const double longest_s = centre.length() / 0.8 + record_plan_.standing_s();
+    record_plan_.looks = draw_look_bursts(spec_.walker.look_around, longest_s, spec_.seed * 2);
     record_samples_ = walk(record_plan_);
     std::vector<Eigen::Vector2d> track;
     for (const WalkSample& w : record_samples_)
@@ -221,7 +226,10 @@ Simulation::Simulation(SceneSpec spec, SimCamera camera, const PhotoLibrary& pho
         const double r = 0.3 * std::sqrt(rng.uniform(0.0, 1.0)), a = rng.uniform(0.0, 2 * std::numbers::pi);
         navigate_plan_.start_offset = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
     }
+    navigate_plan_.looks = draw_look_bursts(spec_.walker.look_around, longest_s, spec_.seed * 2 + 1);
     navigate_samples_ = walk(navigate_plan_);
+    record_effects_.plan_pass(record_samples_.back().t);
+    navigate_effects_.plan_pass(navigate_samples_.back().t);
 
     record_world_ = build_structure(spec_, photos);
     navigate_world_ = record_world_;
@@ -301,7 +309,7 @@ RenderedFrame Simulation::frame(Pass pass, std::size_t i) {
     f.t = w.t;
     f.camera_to_world = w.camera_to_world;
     f.label = label(w.camera_to_world, w.s, &target_);
-    effects.apply(target_.bgr, w.angular_velocity, i);
+    effects.apply(target_.bgr, w.angular_velocity, i, w.t);
     f.bgr = target_.bgr.clone();
     return f;
 }

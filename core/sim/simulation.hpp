@@ -77,6 +77,10 @@ class Simulation {
     const geometry::Polyline2d& recorded_path() const { return recorded_path_; }
 
     std::size_t frame_count(Pass pass) const { return samples(pass).size(); }
+    // What comes between the lens and the world in a pass (EffectSettings), with its times.
+    const std::vector<Occlusion>& occlusions(Pass pass) const {
+        return (pass == Pass::record ? record_effects_ : navigate_effects_).occlusions();
+    }
     // Renders frame i of a pass with camera effects and labels. Not thread-safe (reuses buffers).
     RenderedFrame frame(Pass pass, std::size_t i);
 

@@ -53,7 +53,7 @@ class Progress {
 
     double arc_length_at(double t) const {
         if (times_.empty())
-            return std::min(speed_ * t, length_);
+            return std::clamp(speed_ * t, 0.0, length_);
         if (t <= 0)
             return 0;
         const auto it = std::upper_bound(times_.begin(), times_.end(), t);
@@ -81,8 +81,24 @@ BodyState body_at(const WalkPlan& plan, const Progress& progress, double t) {
     return {ground_at(plan, s), s, lateral_offset(plan, s)};
 }
 
-Eigen::Isometry3d pose_at(const WalkPlan& plan, const Progress& progress, double t) {
+// Extra head yaw and pitch of the glances aside at time t (radians).
+Eigen::Vector2d glance(const WalkPlan& plan, double t) {
+    Eigen::Vector2d out = Eigen::Vector2d::Zero();
+    for (const LookBurst& b : plan.looks) {
+        const double u = (t - b.t) / b.duration;
+        if (u <= 0 || u >= 1)
+            continue;
+        const double shape = std::pow(std::sin(std::numbers::pi * u), 2);
+        out += shape * kDeg * Eigen::Vector2d(b.yaw_deg, b.pitch_deg);
+    }
+    return out;
+}
+
+Eigen::Isometry3d pose_at(const WalkPlan& plan, const Progress& progress, double t_total) {
     const HeadStyle& st = plan.style;
+    // Standing first while turning on the spot, then walking (the walk's clock starts then).
+    const double standing = plan.standing_s();
+    const double t = t_total - standing;
     const BodyState b = body_at(plan, progress, t);
     // Heading: towards where the body will be 0.6 s later (smooth turns), plus sway.
     const BodyState ahead = body_at(plan, progress, t + 0.6);
@@ -90,13 +106,22 @@ Eigen::Isometry3d pose_at(const WalkPlan& plan, const Progress& progress, double
     if (heading.norm() < 1e-6)
         heading = plan.centre.direction_at(b.s);
     heading.normalize();
+    if (t < 0) {
+        // Still turning towards the route: from start_turn_deg off it, smoothly.
+        const double off = plan.start_turn_deg * kDeg * (1.0 - smoothstep(t_total / standing));
+        heading = std::cos(off) * heading + std::sin(off) * geometry::right_of(heading);
+    }
+    const Eigen::Vector2d looked = glance(plan, t_total);
     const double w = 2 * std::numbers::pi * st.step_rate;
-    const double yaw = st.yaw_sway_deg * kDeg * std::sin(0.5 * w * t + st.phase);
-    const double pitch = st.pitch_deg * kDeg + st.pitch_sway_deg * kDeg * std::sin(w * t + 0.7 + st.phase);
-    const double roll = st.roll_sway_deg * kDeg * std::sin(0.5 * w * t + 1.3 + st.phase);
+    // The gait's bob and sway: none while standing, building up over the first half second.
+    const double gait = standing > 0 ? smoothstep(t / 0.5) : 1.0;
+    const double yaw = gait * st.yaw_sway_deg * kDeg * std::sin(0.5 * w * t + st.phase) + looked.x();
+    const double pitch =
+        st.pitch_deg * kDeg + gait * st.pitch_sway_deg * kDeg * std::sin(w * t + 0.7 + st.phase) + looked.y();
+    const double roll = gait * st.roll_sway_deg * kDeg * std::sin(0.5 * w * t + 1.3 + st.phase);
     const Eigen::Vector2d side = geometry::right_of(heading);
-    const Eigen::Vector2d g = b.ground + st.sway * std::sin(0.5 * w * t + st.phase) * side;
-    const double height = plan.eye_height + st.bob * std::sin(w * t + st.phase);
+    const Eigen::Vector2d g = b.ground + gait * st.sway * std::sin(0.5 * w * t + st.phase) * side;
+    const double height = plan.eye_height + gait * st.bob * std::sin(w * t + st.phase);
 
     // Camera axes: look along the heading, then yaw (about world up), pitch and roll (camera axes).
     const Eigen::Matrix3d base = geometry::look_rotation(geometry::from_ground(heading, 0.0));
@@ -143,10 +168,33 @@ double lateral_offset(const WalkPlan& plan, double s) {
     return lat;
 }
 
+double WalkPlan::standing_s() const {
+    return std::abs(start_turn_deg) / 60.0;  // 60 deg/s on average; smoothstep peaks at 1.5x that
+}
+
+std::vector<LookBurst> draw_look_bursts(const LookAroundSpec& spec, double duration, std::uint64_t seed) {
+    std::vector<LookBurst> out;
+    if (!(spec.every_s > 0))
+        return out;
+    cv::RNG rng(seed * 0x9E3779B97F4A7C15ULL + 17);
+    for (double t = rng.uniform(0.5, 1.5) * spec.every_s; t < duration - 1.0;
+         t += rng.uniform(0.5, 1.5) * spec.every_s) {
+        LookBurst b;
+        b.t = t;
+        b.yaw_deg = rng.uniform(25.0, std::max(25.0, spec.max_yaw_deg)) * (rng.uniform(0, 2) == 0 ? -1 : 1);
+        b.pitch_deg = rng.uniform(-spec.max_pitch_deg, spec.max_pitch_deg);
+        const double rate = rng.uniform(0.5 * spec.max_rate_deg_s, spec.max_rate_deg_s);
+        b.duration = std::max(0.5, std::numbers::pi * std::abs(b.yaw_deg) / rate);
+        out.push_back(b);
+        t += b.duration;
+    }
+    return out;
+}
+
 std::vector<WalkSample> walk(const WalkPlan& plan) {
     std::vector<WalkSample> out;
     const Progress progress(plan);
-    const double duration = progress.duration();
+    const double duration = progress.duration() + plan.standing_s();
     const double dt = 1.0 / plan.fps;
     for (int i = 0;; ++i) {
         const double t = i * dt;
@@ -154,7 +202,7 @@ std::vector<WalkSample> walk(const WalkPlan& plan) {
             break;
         WalkSample w;
         w.t = t;
-        const BodyState b = body_at(plan, progress, t);
+        const BodyState b = body_at(plan, progress, t - plan.standing_s());
         w.s = b.s;
         w.lateral = b.lateral;
         w.camera_to_world = pose_at(plan, progress, t);

@@ -36,6 +36,16 @@ struct WalkSample {
     Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // camera frame, rad/s
 };
 
+// One glance aside: the head turns by yaw_deg (> 0 right) and pitch_deg and back, as
+// sin^2 over `duration` seconds (peak rate pi * amplitude / duration).
+struct LookBurst {
+    double t = 0, duration = 1;
+    double yaw_deg = 0, pitch_deg = 0;
+};
+
+// Bursts over a walk of `duration` seconds, drawn from `spec` (none when spec.every_s is 0).
+std::vector<LookBurst> draw_look_bursts(const LookAroundSpec& spec, double duration, std::uint64_t seed);
+
 struct WalkPlan {
     geometry::Polyline2d centre;  // the rounded centre path
     HeadStyle style;
@@ -43,6 +53,10 @@ struct WalkPlan {
     double fps = 30;
     std::vector<Excursion> excursions;
     Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();  // fades out over the first metres
+    double start_turn_deg = 0;                               // turned on the spot first (WalkerSpec)
+    std::vector<LookBurst> looks;
+    // Seconds spent turning on the spot before walking off.
+    double standing_s() const;
 };
 
 // Camera poses at 1/fps from the start until the end of the path, at the style's speed over the

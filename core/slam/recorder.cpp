@@ -161,6 +161,18 @@ void Recorder::settle_segments() {
     for (data::KeyframeId id : map_.keyframes_in_order())
         ++sizes[map_.keyframe(id)->segment()];
     const std::set<int>& abandoned = tracker_.abandoned_segments();
+    std::map<int, std::pair<double, double>> spans;  // first and last tracked frame of each segment
+    for (const FrameRecord& f : frames_) {
+        if (f.state != TrackingState::ok)
+            continue;
+        auto [it, fresh] = spans.try_emplace(f.segment, f.stamp.seconds(), f.stamp.seconds());
+        it->second.first = std::min(it->second.first, f.stamp.seconds());
+        it->second.second = std::max(it->second.second, f.stamp.seconds());
+    }
+    auto long_enough = [&](int segment) {
+        const auto it = spans.find(segment);
+        return it != spans.end() && it->second.second - it->second.first >= options_.min_unjoined_seconds;
+    };
     int largest = -1;
     std::size_t most = 0;
     for (const auto& [segment, n] : sizes) {
@@ -175,7 +187,7 @@ void Recorder::settle_segments() {
     for (const auto& [segment, n] : sizes) {
         if (segment == largest)
             continue;
-        if (abandoned.count(segment) == 0 && options_.keep_unjoined_segments) {
+        if (abandoned.count(segment) == 0 && options_.keep_unjoined_segments && long_enough(segment)) {
             ++segments_.unjoined;
             continue;
         }
@@ -189,8 +201,10 @@ void Recorder::settle_segments() {
             continue;
         const bool young = abandoned.count(f.segment) > 0;
         f.state = TrackingState::lost;
-        f.note =
-            young ? "its young map failed and was dropped" : "its map segment was never joined to the route";
+        f.note = young ? "its young map failed and was dropped"
+                 : options_.keep_unjoined_segments && !long_enough(f.segment)
+                     ? "its map segment was too short to keep"
+                     : "its map segment was never joined to the route";
         f.sightings.clear();
         if (!young)
             ++segments_.frames_dropped;

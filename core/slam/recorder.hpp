@@ -95,6 +95,12 @@ struct RecorderOptions {
     // map has a gap between them (session::route_plan); false keeps only the largest, as before
     // the map file could hold them (the frames of the others lose their pose).
     bool keep_unjoined_segments = true;
+    // A segment kept apart must span at least this long of the walk (its first to its last tracked
+    // frame): a shorter part (about a metre) is too short to guide along, and is what a map made
+    // while the helper turned on the spot becomes (a rolling shutter's skew can pass for parallax;
+    // lost within the turn after 0.4-0.6 s on the realistic preset's U seed 2 and square seed 1,
+    // where the end of U seed 2, 1.8 s, is a part worth keeping). It is dropped with its frames' poses.
+    double min_unjoined_seconds = 1.0;
 };
 
 // What became of the recording's map segments (valid after finish()).
@@ -105,7 +111,8 @@ struct SegmentReport {
     // Never joined, kept apart in the map (RecorderOptions::keep_unjoined_segments): the route
     // has a gap before each.
     int unjoined = 0;
-    // Never joined and dropped (keep_unjoined_segments off): the frames of those lose their pose.
+    // Never joined and dropped (keep_unjoined_segments off, or shorter than min_unjoined_seconds):
+    // the frames of those lose their pose.
     int dropped = 0;
     std::size_t frames_dropped = 0;
     // The segment with the most keyframes (its coordinates are the map's, when it has several).

@@ -4,7 +4,7 @@ blindnav_test(test_io unit SOURCES test_image_sequence.cpp test_image_file.cpp t
               LIBS blindnav_io opencv_imgcodecs opencv_videoio)
 blindnav_test(test_eval unit SOURCES test_alignment.cpp test_trajectory_error.cpp LIBS blindnav_eval)
 blindnav_test(test_geometry unit SOURCES test_polyline.cpp LIBS blindnav_geometry)
-blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene_spec.cpp test_grey_jitter.cpp
+blindnav_test(test_sim unit SOURCES test_renderer.cpp test_walker.cpp test_scene_spec.cpp test_grey_jitter.cpp test_camera_effects.cpp
               LIBS blindnav_sim opencv_imgproc opencv_calib3d opencv_features2d)
 blindnav_test(test_point_appearance unit SOURCES test_point_appearance.cpp LIBS blindnav_data)
 blindnav_test(test_retired_keyframes unit SOURCES test_retired_keyframes.cpp LIBS blindnav_data)

@@ -24,6 +24,7 @@
 #include "core/place/map_places.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/camera_effects.hpp"
+#include "core/sim/preset.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/aligned_error_model.hpp"
@@ -41,7 +42,8 @@ namespace {
 struct EvalRoutesArgs {
     std::vector<std::string> routes{"straight", "L", "U", "square", "zigzag"};
     std::vector<std::uint64_t> seeds{1, 2, 3};
-    std::string textures, traj_dir;
+    std::string textures, traj_dir, preset = "clean";
+    std::vector<std::string> without;  // hardships of the preset left out (sim::SimPreset::without)
     bool no_photos = false, threaded = false, truth_check = false, localize = false;
     bool real_time = false;  // threaded: frames rendered first, then given at the camera's rate
     int features = 0;        // 0: the camera default (2000)
@@ -61,7 +63,11 @@ struct RunResult {
     std::string route;
     std::uint64_t seed = 0;
     std::size_t frames = 0, tracked = 0, keyframes = 0;
+    // Frames under a hand over the lens (the realistic preset): counted apart, as no pose is owed.
+    std::size_t covered = 0, covered_posed = 0;
+    int parts = 1;  // segments in the saved map (1: one connected map)
     int first_ok = -1, loops = 0;
+    int walking_from = 0;  // the first frame 5 cm from the start (a walk may begin turning on the spot)
     double length_m = 0, ate_m = 0, seconds = 0;
     slam::AlignedErrorStats aligned_errors;  // against the map (core/slam/aligned_error_model.hpp)
     // The weight the final adjustment kept, and the floor under each (slam/final_adjustment.hpp).
@@ -141,9 +147,12 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     spec.name = route;
     spec.route = sim::named_route(route);
     spec.seed = seed;
-    sim::SimCamera camera;
+    sim::SimPreset preset = sim::sim_preset(a.preset);
+    for (const std::string& hardship : a.without)
+        preset = preset.without(hardship);
+    sim::SimCamera camera = preset.camera;
     camera.supersampling = a.supersampling;
-    sim::Simulation simulation(spec, camera, sim::load_photos(photos));
+    sim::Simulation simulation(preset.applied_to(spec), camera, sim::load_photos(photos), preset.effects);
     camera::CameraSettings settings;
     settings.camera = simulation.camera().pinhole();
     if (a.features > 0)
@@ -194,15 +203,36 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     recorder.finish();
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Counted at the end: the frames seen while initializing are tracked once the map exists.
+    const auto& occlusions = simulation.occlusions(sim::Pass::record);
     for (const slam::FrameRecord& fr : recorder.frames()) {
+        const double t = fr.stamp.seconds();
+        const bool covered = std::any_of(occlusions.begin(), occlusions.end(), [&](const sim::Occlusion& o) {
+            // Fully covered: the fifths it takes to come and go leave part of the view.
+            const double u = (t - o.from_s) / o.seconds;
+            return o.kind == sim::Occlusion::Kind::hand && u >= 0.2 && u <= 0.8;
+        });
+        r.covered += covered;
         if (fr.state != slam::TrackingState::ok)
             continue;
+        if (covered) {
+            ++r.covered_posed;
+            continue;
+        }
         ++r.tracked;
         if (r.first_ok < 0 && !fr.backfilled)
             r.first_ok = static_cast<int>(fr.index);
     }
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+        if ((truth[i].camera_to_world.translation() - truth[0].camera_to_world.translation()).norm() > 0.05) {
+            r.walking_from = static_cast<int>(i);
+            break;
+        }
+    }
     io::Trajectory estimate;
-    for (const auto& [stamp, pose] : recorder.trajectory())
+    // A recording left in parts that never met: the largest part's coordinates (and a clear "no
+    // automatic scale" below, since the route has a gap).
+    const slam::SegmentReport& parts = recorder.segments();
+    for (const auto& [stamp, pose] : recorder.trajectory(parts.unjoined > 0 ? parts.largest : -1))
         estimate.push_back({stamp.seconds(), pose});
     if (!a.traj_dir.empty()) {
         const std::string stem = a.traj_dir + "/" + route + "_seed" + std::to_string(seed);
@@ -214,7 +244,8 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
             keyframes.push_back({stamp.seconds(), pose});
         io::write_tum(stem + "_kf.txt", keyframes);
     }
-    r.frames = n;
+    r.frames = n - r.covered;
+    r.parts = 1 + recorder.segments().unjoined;
     r.keyframes = recorder.map().keyframe_count();
     r.loops = recorder.loops();
     r.aligned_errors = slam::measure_aligned_errors(recorder.context(), recorder.map());
@@ -261,7 +292,12 @@ nlohmann::ordered_json to_json(const RunResult& r) {
         {"seed", r.seed},
         {"frames", r.frames},
         {"tracked", r.tracked},
+        {"tracked_percent",
+         r.frames > 0 ? 100.0 * static_cast<double>(r.tracked) / static_cast<double>(r.frames) : 0.0},
+        {"covered", {{"frames", r.covered}, {"posed", r.covered_posed}}},
+        {"parts", r.parts},
         {"first_ok", r.first_ok},
+        {"walking_from", r.walking_from},
         {"keyframes", r.keyframes},
         {"refined_frames", r.refined_frames},
         {"loops", r.loops},
@@ -333,6 +369,8 @@ void run(const EvalRoutesArgs& a) {
     }
     nlohmann::ordered_json summary{{"type", "summary"},
                                    {"seeds", a.seeds},
+                                   {"preset", a.preset},
+                                   {"without", a.without},
                                    {"threaded", a.threaded},
                                    {"real_time", a.real_time},
                                    {"aligned_observations", !a.research.no_align},
@@ -368,6 +406,12 @@ void add_eval_routes(CLI::App* eval) {
         ->delimiter(',')
         ->check(CLI::IsMember(sim::route_names()));
     cmd->add_option("--seeds", a->seeds, "comma-separated scene seeds")->delimiter(',');
+    cmd->add_option("--preset", a->preset, "simulated camera and walker: clean or realistic (blindnav sim)")
+        ->check(CLI::IsMember(sim::preset_names()));
+    cmd->add_option("--without", a->without,
+                    "hardships of the preset left out, comma-separated (what each costs)")
+        ->delimiter(',')
+        ->check(CLI::IsMember(sim::hardship_names()));
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
     cmd->add_option("--traj-dir", a->traj_dir,

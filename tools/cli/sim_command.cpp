@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/error.hpp"
+#include "core/sim/preset.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/sequence_writer.hpp"
 #include "core/sim/simulation.hpp"
@@ -23,9 +24,9 @@ namespace blindnav::cli {
 namespace {
 
 struct SimArgs {
-    std::string route = "straight", scene, textures, out, pass = "both";
+    std::string route = "straight", scene, textures, out, pass = "both", preset = "clean";
     std::uint64_t seed = 1;
-    bool outdoor = false, no_photos = false, labels_only = false, seed_given = false;
+    bool outdoor = false, no_photos = false, labels_only = false, seed_given = false, k1_given = false;
     double k1 = 0, k2 = 0, fps = 30;
 };
 
@@ -44,15 +45,19 @@ void run(const SimArgs& a) {
     }
     if (a.seed_given)
         spec.seed = a.seed;  // a scene file's own seed unless --seed is given
+    const sim::SimPreset preset = sim::sim_preset(a.preset);
+    spec = preset.applied_to(spec);
     const std::string photo_dir = find_photos(a.textures, a.no_photos);
-    std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed
+    std::cerr << "sim: scene \"" << spec.name << "\", seed " << spec.seed << ", preset " << preset.name
               << ", textures: " << (photo_dir.empty() ? "procedural only" : photo_dir) << "\n";
     const auto start = std::chrono::steady_clock::now();
-    sim::SimCamera cam;
+    sim::SimCamera cam = preset.camera;
     cam.fps = a.fps;
-    cam.distortion.k1 = a.k1;
-    cam.distortion.k2 = a.k2;
-    sim::Simulation simulation(spec, cam, sim::load_photos(photo_dir));
+    if (a.k1_given) {  // the lens given outright wins over the preset's
+        cam.distortion.k1 = a.k1;
+        cam.distortion.k2 = a.k2;
+    }
+    sim::Simulation simulation(spec, cam, sim::load_photos(photo_dir), preset.effects);
 
     nlohmann::ordered_json summary;
     std::size_t frames = 0;
@@ -92,12 +97,18 @@ void add_sim_command(CLI::App& app) {
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
     cmd->add_option("--pass", a->pass, "record, navigate or both")
         ->check(CLI::IsMember({"record", "navigate", "both"}));
+    cmd->add_option(
+           "--preset", a->preset,
+           "camera and walker: clean, or realistic (distortion, rolling shutter, blur, auto-exposure, "
+           "vignetting, noise, glances aside, a turn on the spot, a hand and a passer-by)")
+        ->check(CLI::IsMember(sim::preset_names()));
     cmd->add_option("--k1", a->k1, "radial distortion k1 of the rendered camera");
     cmd->add_option("--k2", a->k2, "radial distortion k2 of the rendered camera");
     cmd->add_option("--fps", a->fps, "frame rate")->check(CLI::Range(1.0, 240.0));
     cmd->add_flag("--labels-only", a->labels_only, "write ground truth and labels without images");
     cmd->callback([a, cmd] {
         a->seed_given = cmd->count("--seed") > 0;
+        a->k1_given = cmd->count("--k1") > 0 || cmd->count("--k2") > 0;
         run(*a);
     });
 }
