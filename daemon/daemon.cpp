@@ -396,8 +396,10 @@ void Daemon::start_mode(const std::string& mode) {
     mode_ = mode;
     state_.mode = mode;
     persist();
+    const std::string note = session_->start_note();
     announce(say("mode", (mode == "verify" ? "Verifying " : "Navigating ") + spoken_name(map) +
-                             (mode == "navigate" && state_.reverse ? ", reversed." : ".")));
+                             (mode == "navigate" && state_.reverse ? ", reversed." : ".") +
+                             (note.empty() ? "" : " " + note)));
 }
 
 void Daemon::run_action(const Action& a) {

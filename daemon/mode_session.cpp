@@ -235,6 +235,12 @@ class NavigateSession final : public ModeSession {
 
     const char* mode() const override { return "navigate"; }
     bool wants_detections() const override { return with_detector_; }
+    std::string start_note() const override {
+        std::string note;
+        for (const std::string& gap : session::gap_sentences(navigation_.plan(), "guidance pauses there"))
+            note += (note.empty() ? "" : " ") + gap;
+        return note;
+    }
 
     std::optional<Announcement> process(const cv::Mat& grey, double t, const DetectionBatch* detections,
                                         std::ostream* events) override {

@@ -42,6 +42,9 @@ class ModeSession {
     virtual std::string status() const = 0;
     virtual nlohmann::json status_json() const = 0;
     virtual bool wants_detections() const { return false; }
+    // Said after the mode's name when it starts ("Navigating route 3."): what the user must know
+    // before setting off, such as where the route has a gap. Empty: nothing.
+    virtual std::string start_note() const { return ""; }
     std::size_t frames() const { return frames_; }
 
   protected:

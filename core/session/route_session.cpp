@@ -123,12 +123,12 @@ int RoutePlan::leg_of_segment(int segment, int from) const {
     return -1;
 }
 
-std::vector<std::string> gap_sentences(const RoutePlan& plan) {
+std::vector<std::string> gap_sentences(const RoutePlan& plan, const std::string& advice) {
     std::vector<std::string> out;
     for (std::size_t k = 1; k < plan.legs.size(); ++k) {
         const long metres = std::lround(plan.legs[k].start_m);
         out.push_back("The route has a gap after " + std::to_string(metres) +
-                      (metres == 1 ? " metre" : " metres") + ": walk that part again.");
+                      (metres == 1 ? " metre" : " metres") + ": " + advice + ".");
     }
     return out;
 }

@@ -60,8 +60,10 @@ struct RoutePlan {
 // How many gaps the map's route has (stretches between parts that never met), floor or not.
 std::size_t route_gaps(const data::Map& map);
 
-// "The route has a gap after 12 metres: walk that part again." for each gap, in walking order.
-std::vector<std::string> gap_sentences(const RoutePlan& plan);
+// "The route has a gap after 12 metres: walk that part again." for each gap, in walking order;
+// `advice` is what follows the colon (for the helper who recorded it; a walker hears another).
+std::vector<std::string> gap_sentences(const RoutePlan& plan,
+                                       const std::string& advice = "walk that part again");
 
 // How far the map's scale drifts along the route (the camera height over the floor, keyframe by
 // keyframe: floor.height_spread) before verify calls the map unfit: distances said along the route

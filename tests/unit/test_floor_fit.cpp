@@ -314,6 +314,8 @@ TEST(RoutePlan, APartMappedApartIsALegOfItsOwnWithTheGapBetween) {
     const auto sentences = session::gap_sentences(plan);
     ASSERT_EQ(sentences.size(), 1u);
     EXPECT_EQ(sentences[0], "The route has a gap after 7 metres: walk that part again.");
+    EXPECT_EQ(session::gap_sentences(plan, "guidance pauses there")[0],
+              "The route has a gap after 7 metres: guidance pauses there.");
     // Verify names it among the map's problems; the one-part route_geometry refuses the map.
     const auto problems = session::geometry_problems(gapped.map(), kEyeHeight, std::nullopt);
     ASSERT_EQ(problems.size(), 1u) << problems[0];
