@@ -102,21 +102,38 @@ double rotation_residual_px(const camera::PinholeCamera& cam, const std::vector<
                             const std::vector<Eigen::Vector2d>& x2) {
     if (x1.size() < 3)
         return 0;
-    // The rotation that best maps the bearings of image 1 onto those of image 2 (Kabsch).
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     std::vector<Eigen::Vector3d> b1, b2;
     for (std::size_t k = 0; k < x1.size(); ++k) {
         b1.push_back(bearing(cam, x1[k]));
         b2.push_back(bearing(cam, x2[k]));
-        cov += b2.back() * b1.back().transpose();
     }
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
-    const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
-    std::vector<double> residuals;
-    for (std::size_t k = 0; k < b1.size(); ++k)
-        residuals.push_back(std::acos(std::clamp((r * b1[k]).dot(b2[k]), -1.0, 1.0)));
+    // The rotation that best maps the bearings of image 1 onto those of image 2 (Kabsch), fitted
+    // again on the better half of the matches twice: the fundamental matrix's inliers include
+    // matches no rotation explains, which pulled a least-squares fit off a pure turn on the spot
+    // (0.7-0.9 px, then past the 1.8 px bar as the turn grew, and a map was made from it).
+    std::vector<std::size_t> fit(b1.size());
+    for (std::size_t k = 0; k < fit.size(); ++k)
+        fit[k] = k;
+    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+    std::vector<double> residuals(b1.size());
+    for (int round = 0; round < 3; ++round) {
+        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+        for (std::size_t k : fit)
+            cov += b2[k] * b1[k].transpose();
+        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+        d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+        r = svd.matrixU() * d * svd.matrixV().transpose();
+        for (std::size_t k = 0; k < b1.size(); ++k)
+            residuals[k] = std::acos(std::clamp((r * b1[k]).dot(b2[k]), -1.0, 1.0));
+        std::vector<std::size_t> order(b1.size());
+        for (std::size_t k = 0; k < order.size(); ++k)
+            order[k] = k;
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return residuals[a] < residuals[b]; });
+        fit.assign(order.begin(),
+                   order.begin() + static_cast<long>(std::max<std::size_t>(3, order.size() / 2)));
+    }
     std::nth_element(residuals.begin(), residuals.begin() + static_cast<long>(residuals.size() / 2),
                      residuals.end());
     return residuals[residuals.size() / 2] * 0.5 * (cam.fx() + cam.fy());
