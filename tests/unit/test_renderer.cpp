@@ -200,6 +200,8 @@ void expect_corners_everywhere(Simulation& sim, int min_corners, double min_cell
 }
 
 TEST_F(RenderedScene, EveryFrameHasCornersAllOverWithPhotos) {
+    if (test::shared_path("photos").empty())
+        GTEST_SKIP() << "../shared/photos is absent: the photo-textured corner count is not checked";
     expect_corners_everywhere(*sim_, 400, 0.8);
 }
 
