@@ -96,6 +96,7 @@ CameraSettings read_orbslam(const Reader& r, const std::string& path) {
     s.camera = PinholeCamera(r.real(prefix + "fx"), r.real(prefix + "fy"), r.real(prefix + "cx"),
                              r.real(prefix + "cy"), r.integer("Camera.width"), r.integer("Camera.height"), d);
     s.fps = r.real_or("Camera.fps", 30.0);
+    s.readout_s = r.real_or("Camera.readout", 0.0);
     s.orb.n_features = r.integer_or("ORBextractor.nFeatures", s.orb.n_features);
     s.orb.scale_factor = r.real_or("ORBextractor.scaleFactor", s.orb.scale_factor);
     s.orb.n_levels = r.integer_or("ORBextractor.nLevels", s.orb.n_levels);
@@ -158,6 +159,10 @@ void validate(const CameraSettings& s, const std::string& origin) {
     if (!(s.fps > 0 && s.fps <= 1000)) {
         fail("Camera.fps must be in (0, 1000]");
     }
+    // Longer than a frame's time would be a line time given for a readout.
+    if (!(s.readout_s >= 0 && s.readout_s <= 1.0 / s.fps)) {
+        fail("Camera.readout must be in [0, 1/fps] seconds (top row to bottom row)");
+    }
     const OrbSettings& o = s.orb;
     if (o.n_features < 50 || o.n_features > 100000) {
         fail("ORBextractor.nFeatures must be in [50, 100000]");
@@ -215,8 +220,10 @@ void save_camera_settings(const CameraSettings& s, const std::string& path) {
         << "\nCamera.cy: " << c.cy() << "\nCamera.k1: " << d.k1 << "\nCamera.k2: " << d.k2
         << "\nCamera.p1: " << d.p1 << "\nCamera.p2: " << d.p2 << "\nCamera.k3: " << d.k3
         << "\nCamera.width: " << c.width() << "\nCamera.height: " << c.height() << "\nCamera.fps: " << s.fps
-        << "\nCamera.RGB: 1\n"
-        << "ORBextractor.nFeatures: " << s.orb.n_features
+        << "\nCamera.RGB: 1\n";
+    if (s.readout_s > 0)
+        out << "Camera.readout: " << s.readout_s << "\n";
+    out << "ORBextractor.nFeatures: " << s.orb.n_features
         << "\nORBextractor.scaleFactor: " << s.orb.scale_factor
         << "\nORBextractor.nLevels: " << s.orb.n_levels << "\nORBextractor.iniThFAST: " << s.orb.ini_th_fast
         << "\nORBextractor.minThFAST: " << s.orb.min_th_fast << "\n";

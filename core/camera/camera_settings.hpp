@@ -21,6 +21,10 @@ struct OrbSettings {
 struct CameraSettings {
     PinholeCamera camera;
     double fps = 30.0;
+    // Rolling shutter: seconds from reading the top row to reading the bottom row (the sensor's
+    // line time times its rows; 0 for a global shutter). Key Camera.readout, our own: ORB-SLAM
+    // has none.
+    double readout_s = 0;
     OrbSettings orb;
     std::string source;  // the file these came from, for messages
 };

@@ -36,6 +36,15 @@ void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::
     grid_ = feature::FeatureGrid(features_, width_, height_);
 }
 
+void Keyframe::set_readout_correction(const Eigen::Vector3d& angular_velocity,
+                                      std::vector<Eigen::Vector2d> corrected) {
+    if (corrected.size() != features_.size())
+        throw std::logic_error("keyframe readout correction: one position per feature expected");
+    angular_velocity_ = angular_velocity;
+    features_.undistorted = std::move(corrected);
+    grid_ = feature::FeatureGrid(features_, width_, height_);
+}
+
 void Keyframe::retain_features(const std::vector<std::size_t>& keep) {
     feature::Features kept;
     std::vector<PointId> points;

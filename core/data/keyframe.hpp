@@ -55,6 +55,14 @@ class Keyframe {
     // Whether the feature was moved by refine_positions (aligned to an earlier view of its point).
     bool refined(std::size_t feature) const { return refined_[feature]; }
 
+    // A rolling shutter's keyframe: the head's rotation rate while its rows were read (rad/s,
+    // camera axes; zero for a global shutter) and its features' undistorted positions corrected
+    // for it (camera/rolling_shutter.hpp); the keypoints stay where they were read. The grid is
+    // rebuilt.
+    const Eigen::Vector3d& angular_velocity() const { return angular_velocity_; }
+    void set_readout_correction(const Eigen::Vector3d& angular_velocity,
+                                std::vector<Eigen::Vector2d> corrected);
+
     // Keeps only the features at `keep` (ascending), with their point links; the grid is rebuilt.
     // The map renumbers the points' observations (Map::drop_unmatched_features).
     void retain_features(const std::vector<std::size_t>& keep);
@@ -77,6 +85,7 @@ class Keyframe {
     Eigen::Isometry3d world_to_camera_;
     std::vector<PointId> points_;
     std::vector<bool> refined_;  // per feature, see refined()
+    Eigen::Vector3d angular_velocity_ = Eigen::Vector3d::Zero();
     std::map<KeyframeId, int> covisibility_;
     Pyramid pyramid_;
     int width_, height_;

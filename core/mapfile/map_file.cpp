@@ -13,6 +13,7 @@
 #include <fstream>
 #include <set>
 
+#include "core/camera/rolling_shutter.hpp"
 #include "core/common/error.hpp"
 #include "core/feature/brief_pattern.hpp"
 #include "core/mapfile/byte_stream.hpp"
@@ -181,6 +182,49 @@ void read_segments(ByteReader& r, data::Map& map) {
         if (segment < 0)
             r.fail("a keyframe has a negative segment");
         map.keyframe(id)->set_segment(segment);
+    }
+}
+
+// A rolling-shutter camera's readout (f64 seconds) and, per route keyframe (u64 count, route
+// order), the rotation rate its rows were corrected for (3 x f64 rad/s). Ancillary: a reader
+// without it loses only the correction of stored keyframe positions, which localization does not
+// use (it works on the points); written only for such a camera, so other maps are as before.
+std::vector<std::uint8_t> readout_section(const camera::CameraSettings& s, const data::Map& map) {
+    ByteWriter w;
+    w.put(s.readout_s);
+    const auto order = map.keyframes_in_order();
+    w.put(static_cast<std::uint64_t>(order.size()));
+    for (data::KeyframeId id : order) {
+        for (int a = 0; a < 3; ++a)
+            w.put(map.keyframe(id)->angular_velocity()(a));
+    }
+    return w.bytes();
+}
+
+void read_readout(ByteReader& r, camera::CameraSettings& s, data::Map& map) {
+    s.readout_s = r.finite("readout");
+    if (!(s.readout_s > 0 && s.readout_s <= 1.0 / s.fps))
+        r.fail("readout out of range");
+    const auto order = map.keyframes_in_order();
+    const auto n = r.count("keyframe rate count", 24, kMaxKeyframes);
+    if (n != order.size())
+        r.fail("the rotation rates do not list each keyframe of the route");
+    const camera::PinholeCamera& c = s.camera;
+    const camera::PinholeCamera pinhole(c.fx(), c.fy(), c.cx(), c.cy(), c.width(), c.height());
+    const camera::RollingShutter shutter(s.readout_s, c.height());
+    for (data::KeyframeId id : order) {
+        Eigen::Vector3d rate;
+        for (int a = 0; a < 3; ++a)
+            rate(a) = r.finite("keyframe rotation rate");
+        if (rate.norm() > 50)  // rad/s: no head turns so
+            r.fail("keyframe rotation rate out of range");
+        data::Keyframe& kf = *map.keyframe(id);
+        std::vector<Eigen::Vector2d> corrected = kf.features().undistorted;
+        for (std::size_t i = 0; i < corrected.size(); ++i) {
+            corrected[i] = camera::to_middle_row(pinhole, corrected[i],
+                                                 shutter.row_time(kf.features().keypoints[i].pt.y), rate);
+        }
+        kf.set_readout_correction(rate, std::move(corrected));
     }
 }
 
@@ -367,6 +411,8 @@ std::vector<std::uint8_t> encode(const camera::CameraSettings& settings, const d
     put_section(payload, tag("ORDR"), order_section(map));
     if (has_several_segments(map))
         put_section(payload, tag("SGMT"), segment_section(map));
+    if (settings.readout_s > 0)
+        put_section(payload, tag("rshu"), readout_section(settings, map));
     for (const auto& [t, bytes] : extra_sections)
         put_section(payload, t, bytes);
 
@@ -474,6 +520,13 @@ RouteMap decode(const std::uint8_t* data, std::size_t size, const std::string& o
     if (next_critical != critical.size()) {
         throw Error(origin + ": corrupt map file: section '" + tag_name(critical[next_critical]) +
                     "' is missing");
+    }
+    if (const auto rshu = out.extra_sections.find(tag("rshu")); rshu != out.extra_sections.end()) {
+        ByteReader r(rshu->second.data(), rshu->second.size(), origin + " [rshu]");
+        read_readout(r, out.settings, *out.map);
+        if (r.remaining() != 0)
+            r.fail("unexpected bytes at the end of the section");
+        out.extra_sections.erase(rshu);
     }
 
     // Both directions of every feature-point link must agree (the point side was checked on reading).

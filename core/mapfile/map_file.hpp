@@ -16,6 +16,9 @@
 // Per feature the file keeps position, angle, level and descriptor; the undistorted position is
 // derived again on loading exactly as the extractor derives it, the keypoint size from its level,
 // and the FAST response (read only while extracting) is not kept.
+// Ancillary, written only for a rolling-shutter camera (CameraSettings::readout_s): rshu, the
+// readout and each route keyframe's rotation rate, by which its positions are corrected on loading
+// as when it was recorded.
 // Modules above the map (place recognition, guidance) add their own sections as `extra_sections`.
 //
 // Loading checks every count, index, id and number against the file's own bounds before it is used:

@@ -56,6 +56,8 @@ class CameraEffects {
     void apply(cv::Mat& bgr, const Eigen::Vector3d& angular_velocity, std::uint64_t frame_index,
                double t = 0);
 
+    const EffectSettings& settings() const { return settings_; }
+
   private:
     void apply_rolling_shutter(cv::Mat& bgr, const Eigen::Vector3d& angular_velocity);
     void apply_occlusion(cv::Mat& bgr, const Occlusion& o, double t);

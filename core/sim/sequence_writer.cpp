@@ -169,9 +169,7 @@ void write_pass(Simulation& sim, Pass pass, const std::string& dir, const WriteO
     if (ec)
         throw Error(dir + ": cannot create folder (" + ec.message() + ")");
 
-    camera::CameraSettings settings;
-    settings.camera = sim.camera().pinhole();
-    settings.fps = sim.camera().fps;
+    const camera::CameraSettings settings = sim.camera_settings();
     camera::save_camera_settings(settings, (fs::path(dir) / "camera.yaml").string());
 
     std::ofstream index(fs::path(dir) / "rgb.txt");

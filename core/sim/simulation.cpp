@@ -314,4 +314,12 @@ RenderedFrame Simulation::frame(Pass pass, std::size_t i) {
     return f;
 }
 
+camera::CameraSettings Simulation::camera_settings() const {
+    camera::CameraSettings settings;
+    settings.camera = camera_.pinhole();
+    settings.fps = camera_.fps;
+    settings.readout_s = record_effects_.settings().rolling_shutter_s;
+    return settings;
+}
+
 }  // namespace blindnav::sim

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "core/camera/camera_settings.hpp"
 #include "core/camera/pinhole_camera.hpp"
 #include "core/geometry/polyline.hpp"
 #include "core/sim/camera_effects.hpp"
@@ -67,6 +68,9 @@ class Simulation {
 
     const SceneSpec& spec() const { return spec_; }
     const SimCamera& camera() const { return camera_; }
+    // The camera as a calibration file gives it: intrinsics, distortion, frame rate and the
+    // rolling shutter's readout (core/camera/camera_settings.hpp).
+    camera::CameraSettings camera_settings() const;
     const WalkPlan& plan(Pass pass) const { return pass == Pass::record ? record_plan_ : navigate_plan_; }
     const std::vector<WalkSample>& samples(Pass pass) const {
         return pass == Pass::record ? record_samples_ : navigate_samples_;

@@ -24,4 +24,28 @@ void index_features(Frame& frame, int width, int height) {
     frame.reset_matches();
 }
 
+void index_features(const SlamContext& ctx, Frame& frame) {
+    frame.as_read.clear();
+    frame.row_time.clear();
+    frame.angular_velocity.setZero();
+    if (ctx.shutter.active()) {
+        frame.as_read = frame.features.undistorted;
+        frame.row_time.reserve(frame.features.size());
+        for (const cv::KeyPoint& k : frame.features.keypoints)
+            frame.row_time.push_back(ctx.shutter.row_time(k.pt.y));
+    }
+    index_features(frame, ctx.width, ctx.height);
+}
+
+void correct_rolling_shutter(const SlamContext& ctx, Frame& frame, const Eigen::Vector3d& angular_velocity) {
+    if (frame.as_read.size() != frame.features.size())
+        return;
+    frame.angular_velocity = angular_velocity;
+    for (std::size_t i = 0; i < frame.as_read.size(); ++i) {
+        frame.features.undistorted[i] =
+            camera::to_middle_row(ctx.camera, frame.as_read[i], frame.row_time[i], angular_velocity);
+    }
+    frame.grid = feature::FeatureGrid(frame.features, ctx.width, ctx.height);
+}
+
 }  // namespace blindnav::slam

@@ -60,7 +60,7 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     frame.index = index_++;
     frame.stamp = stamp;
     extractor_.extract(grey, frame.features);
-    index_features(frame, ctx_.width, ctx_.height);
+    index_features(ctx_, frame);
     frame.reset_matches();
     extract_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -110,7 +110,7 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
             Frame coast;
             coast.index = frame.index;
             coast.stamp = stamp;
-            coast.world_to_camera = *velocity_ * last_->world_to_camera;
+            coast.world_to_camera = *velocity_ * readout_.last_as_read_pose();
             coast.features = last_->features;
             coast.points = last_->points;
             LocalizationResult c;
@@ -119,6 +119,7 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
                                  : "no map match: position estimated from the last movement";
             c.world_to_camera = coast.world_to_camera;
             c.reference = reference_;
+            readout_.restart(coast);
             last_ = std::move(coast);
             return finish(c);
         }
@@ -131,8 +132,12 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
     dead_reckoning_ = 0;
     failed_searches_ = 0;
     last_inliers_ = r.inliers;
-    if (had_pose && !r.relocalized)
-        velocity_ = frame.world_to_camera * last_->world_to_camera.inverse();
+    if (had_pose && !r.relocalized) {
+        velocity_ = frame.world_to_camera * readout_.last_as_read_pose().inverse();
+        r.inliers = readout_.correct(ctx_, map_, frame, r.inliers, options_.min_inliers_tracking);
+    } else {
+        readout_.restart(frame);
+    }
     if (r.relocalized)
         velocity_.reset();
     r.world_to_camera = frame.world_to_camera;
@@ -159,7 +164,8 @@ LocalizationResult Localizer::process(const cv::Mat& grey, Timestamp stamp) {
 }
 
 bool Localizer::track(Frame& frame, LocalizationResult& r) {
-    frame.world_to_camera = (velocity_ ? *velocity_ : Eigen::Isometry3d::Identity()) * last_->world_to_camera;
+    frame.world_to_camera =
+        (velocity_ ? *velocity_ : Eigen::Isometry3d::Identity()) * readout_.last_as_read_pose();
     bool ok = false;
     for (double radius : {15.0, 30.0}) {
         if (match_from_frame(ctx_, map_, *last_, frame, radius) >= 20)
@@ -171,7 +177,7 @@ bool Localizer::track(Frame& frame, LocalizationResult& r) {
         const data::Keyframe* ref = map_.keyframe(reference_);
         if (ref == nullptr || match_keyframe_brute_force(*ref, frame, 0.7) < 15)
             return false;
-        frame.world_to_camera = last_->world_to_camera;
+        frame.world_to_camera = readout_.last_as_read_pose();
         if (optimize_and_prune(ctx_, map_, frame) < 10)
             return false;
     }

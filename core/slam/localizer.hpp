@@ -17,6 +17,7 @@
 #include "core/place/keyframe_database.hpp"
 #include "core/place/vocabulary.hpp"
 #include "core/slam/frame.hpp"
+#include "core/slam/readout_correction.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -87,8 +88,9 @@ class Localizer {
     place::Vocabulary vocabulary_;
     place::KeyframeDatabase database_;
 
-    std::optional<Frame> last_;  // the last frame with a pose
-    std::optional<Eigen::Isometry3d> velocity_;
+    std::optional<Frame> last_;                  // the last frame with a pose
+    std::optional<Eigen::Isometry3d> velocity_;  // between the last poses as read (readout_)
+    ReadoutCorrection readout_;                  // a rolling shutter's; nothing for a global one
     data::KeyframeId reference_ = data::kNone;
     bool unconfirmed_ = false;  // relocalized on the previous frame
     int dead_reckoning_ = 0;

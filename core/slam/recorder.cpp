@@ -26,7 +26,10 @@ TrackerOptions tracker_options(double fps, const RecorderOptions& options) {
 
 Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
     : options_(options),
-      aligning_(options.align_observations && settings.camera.distortion().is_zero()),
+      // The aligner moves observations in the image as read: only where that is where SLAM sees
+      // them (no distortion, no rolling shutter to correct).
+      aligning_(options.align_observations && settings.camera.distortion().is_zero() &&
+                !(settings.readout_s > 0)),
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_, aligning_),
@@ -284,7 +287,7 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
             levels->push_back(extractor.level_image(l));
         frame.pyramid = std::move(levels);
     }
-    index_features(frame, ctx_.width, ctx_.height);
+    index_features(ctx_, frame);
     const auto extracted = std::chrono::steady_clock::now();
     std::unique_lock tracking(tracking_mutex_);
     TrackResult r = tracker_.track(std::move(frame));

@@ -5,12 +5,16 @@
 
 #include "core/camera/camera_settings.hpp"
 #include "core/camera/pinhole_camera.hpp"
+#include "core/camera/rolling_shutter.hpp"
 #include "core/feature/orb_extractor.hpp"
 
 namespace blindnav::slam {
 
 struct SlamContext {
     camera::PinholeCamera camera;  // ideal pinhole: features are undistorted before use
+    // Features of a rolling-shutter camera are moved to where the middle row would have seen them
+    // (Frame::as_read keeps where they were read): see correct_rolling_shutter.
+    camera::RollingShutter shutter;
     int width = 0, height = 0;
     double scale_factor = 1.2;
     std::vector<double> level_scales;  // scale of each pyramid level
@@ -36,6 +40,7 @@ inline SlamContext make_slam_context(const camera::CameraSettings& settings,
     c.camera = camera::PinholeCamera(cam.fx(), cam.fy(), cam.cx(), cam.cy(), cam.width(), cam.height());
     c.width = cam.width();
     c.height = cam.height();
+    c.shutter = camera::RollingShutter(settings.readout_s, cam.height());
     c.scale_factor = extractor.scale_factor();
     c.level_scales = extractor.scales();
     c.level_sigma2 = extractor.sigma2();

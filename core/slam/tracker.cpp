@@ -152,10 +152,14 @@ TrackResult Tracker::track(Frame frame) {
     // was tracked on far points). The next frame is looked for where this one is, from this
     // one's matches: matching it against the relocalization's keyframe, metres back, instead
     // tracked two frames 2 m ahead on a foreign walk.
-    if (state_ == TrackingState::ok)
-        velocity_ = frame.world_to_camera * last_.world_to_camera.inverse();
-    else
+    if (state_ == TrackingState::ok) {
+        velocity_ = frame.world_to_camera * readout_.last_as_read_pose().inverse();
+        auto lock = map_.lock();
+        r.inliers = readout_.correct(ctx_, map_, frame, r.inliers, options_.min_inliers);
+    } else {
         velocity_ = Eigen::Isometry3d::Identity();
+        readout_.restart(frame);
+    }
     state_ = TrackingState::ok;
     bool make_kf = false;
     {
@@ -193,8 +197,7 @@ TrackResult Tracker::track(Frame frame) {
         r.note = "relocalized; confirming the pose";
         r.sightings.clear();
     }
-    last_ = std::move(frame);
-    last_.pyramid.reset();  // shallow: stale once the next frame is extracted
+    keep_as_last(std::move(frame));
     return r;
 }
 
@@ -263,8 +266,8 @@ TrackResult Tracker::initialize(Frame& frame) {
     on_keyframe_(initial->second);
     state_ = TrackingState::ok;
     velocity_.reset();
-    last_ = std::move(frame);
-    last_.pyramid.reset();  // shallow: stale once the next frame is extracted
+    readout_.restart(frame);
+    keep_as_last(std::move(frame));
     init_reference_.reset();
     r.state = TrackingState::ok;
     r.keyframe = true;
@@ -313,7 +316,7 @@ int Tracker::optimize_and_prune(Frame& frame) {
 }
 
 bool Tracker::track_with_motion_model(Frame& frame) {
-    frame.world_to_camera = *velocity_ * last_.world_to_camera;
+    frame.world_to_camera = *velocity_ * readout_.last_as_read_pose();
     for (double radius : {15.0, 30.0}) {
         if (match_from_frame(ctx_, map_, last_, frame, radius) >= 20)
             break;
@@ -329,7 +332,7 @@ bool Tracker::track_reference_keyframe(Frame& frame) {
         return false;
     if (match_keyframe_brute_force(*ref, frame, 0.7) < 15)
         return false;
-    frame.world_to_camera = last_.world_to_camera;
+    frame.world_to_camera = readout_.last_as_read_pose();
     return optimize_and_prune(frame) >= 10;
 }
 
@@ -369,6 +372,11 @@ int Tracker::track_local_map(Frame& frame) {
             p->increase_found();
     }
     return r.inliers;
+}
+
+void Tracker::keep_as_last(Frame&& frame) {
+    last_ = std::move(frame);
+    last_.pyramid.reset();  // shallow: stale once the next frame is extracted
 }
 
 TrackerOptions TrackerOptions::for_frame_rate(double fps) {
@@ -414,6 +422,8 @@ data::KeyframeId Tracker::create_keyframe(const Frame& frame) {
     data::Keyframe& kf = map_.add_keyframe(frame.index, frame.stamp, frame.features, frame.world_to_camera,
                                            ctx_.width, ctx_.height);
     kf.set_segment(segment_);
+    if (!frame.row_time.empty())
+        kf.set_readout_correction(frame.angular_velocity, frame.features.undistorted);
     kf.set_pyramid(kept_pyramid(frame));
     for (std::size_t i = 0; i < frame.points.size(); ++i) {
         if (frame.points[i] != data::kNone && map_.point(frame.points[i]) != nullptr)
@@ -430,7 +440,9 @@ void Tracker::map_corrected(const std::map<data::KeyframeId, Eigen::Isometry3d>&
     const data::Keyframe* ref = map_.keyframe(reference_kf_);
     if (old == old_poses.end() || ref == nullptr)
         return;
-    last_.world_to_camera = last_.world_to_camera * old->second.inverse() * ref->world_to_camera();
+    const Eigen::Isometry3d moved = old->second.inverse() * ref->world_to_camera();
+    last_.world_to_camera = last_.world_to_camera * moved;
+    readout_.set_last_as_read_pose(readout_.last_as_read_pose() * moved);
 }
 
 void Tracker::segment_merged(int from, int into, const Sim3& s) {
@@ -438,6 +450,7 @@ void Tracker::segment_merged(int from, int into, const Sim3& s) {
         return;
     segment_ = into;
     last_.world_to_camera = carried_world_to_camera(last_.world_to_camera, s);
+    readout_.set_last_as_read_pose(carried_world_to_camera(readout_.last_as_read_pose(), s));
     if (velocity_)
         velocity_->translation() *= s.scale;
 }

@@ -14,6 +14,7 @@
 #include "core/data/map.hpp"
 #include "core/slam/frame.hpp"
 #include "core/slam/frame_refinement.hpp"
+#include "core/slam/readout_correction.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -100,6 +101,7 @@ class Tracker {
     bool relocalize(Frame& frame);
     int track_local_map(Frame& frame);
     int optimize_and_prune(Frame& frame);
+    void keep_as_last(Frame&& frame);
     bool need_keyframe(const Frame& frame, int inliers) const;
     data::KeyframeId create_keyframe(const Frame& frame);
 
@@ -115,6 +117,9 @@ class Tracker {
     std::vector<Eigen::Vector2d> init_search_centres_;  // where each reference feature was last matched
     std::vector<Frame> init_frames_;                    // frames after the reference, for backfilling
     Frame last_;
+    // A rolling shutter's correction; its last pose as read (last_'s for a global shutter) is
+    // what the motion model predicts from.
+    ReadoutCorrection readout_;
     std::optional<Eigen::Isometry3d> velocity_;  // last-to-current motion (world-to-camera)
     data::KeyframeId reference_kf_ = data::kNone;
     std::uint64_t last_keyframe_frame_ = 0;

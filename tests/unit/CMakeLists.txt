@@ -11,6 +11,7 @@ blindnav_test(test_retired_keyframes unit SOURCES test_retired_keyframes.cpp LIB
 blindnav_test(test_map_segments unit SOURCES test_map_segments.cpp LIBS blindnav_data)
 blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixture.cpp LIBS blindnav_mapfile ZLIB::ZLIB)
 blindnav_test(test_slam_geometry unit SOURCES test_slam_geometry.cpp LIBS blindnav_solve blindnav_optimize)
+blindnav_test(test_rolling_shutter unit SOURCES test_rolling_shutter.cpp LIBS blindnav_camera blindnav_sim)
 # The reprojection cost is a Ceres cost function: its test evaluates it next to Ceres autodiff.
 find_package(Ceres REQUIRED)
 blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIBS blindnav_optimize Ceres::ceres)

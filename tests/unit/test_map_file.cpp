@@ -2,12 +2,14 @@
 // files with a clear error (never a crash: the same cases run under ASan in `make asan`).
 #include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "core/camera/rolling_shutter.hpp"
 #include "core/common/error.hpp"
 #include "core/mapfile/map_file.hpp"
 #include "tests/support/map_fixture.hpp"
@@ -28,6 +30,7 @@ void expect_same_map(const data::Map& a, const data::Map& b) {
         EXPECT_EQ(x.frame_index(), y.frame_index());
         EXPECT_EQ(x.stamp(), y.stamp());
         EXPECT_EQ(x.segment(), y.segment());
+        EXPECT_EQ(x.angular_velocity(), y.angular_velocity());
         EXPECT_TRUE(x.world_to_camera().matrix() == y.world_to_camera().matrix());
         ASSERT_EQ(x.features().size(), y.features().size());
         for (std::size_t i = 0; i < x.features().size(); ++i) {
@@ -277,6 +280,59 @@ TEST_F(MapFileTest, SegmentsOfARouteInPartsRoundTripAndAreValidated) {
     reseal(twice);
     EXPECT_NE(decode_error(twice).find("unexpected critical section 'SGMT'"), std::string::npos)
         << decode_error(twice);
+}
+
+// A rolling shutter's keyframes keep the rate their rows were corrected for; loading corrects the
+// positions derived from the stored keypoints again, exactly as recording did.
+TEST_F(MapFileTest, ARollingShuttersRatesRoundTripAndCorrectPositionsOnLoading) {
+    EXPECT_EQ(section_body(bytes_, "rshu"), 0u) << "a global shutter's map has no readout section";
+    settings_.readout_s = 0.03;
+    const camera::PinholeCamera& c = settings_.camera;
+    const camera::PinholeCamera pinhole(c.fx(), c.fy(), c.cx(), c.cy(), c.width(), c.height());
+    const camera::RollingShutter shutter(settings_.readout_s, c.height());
+    double moved = 0;
+    int k = 0;
+    for (data::KeyframeId id : map_.keyframes_in_order()) {
+        data::Keyframe& kf = *map_.keyframe(id);
+        const Eigen::Vector3d rate(0.1 * k, 1.5 - 0.4 * k, -0.05 * k);
+        ++k;
+        std::vector<Eigen::Vector2d> corrected = kf.features().undistorted;
+        for (std::size_t i = 0; i < corrected.size(); ++i) {
+            corrected[i] = camera::to_middle_row(pinhole, corrected[i],
+                                                 shutter.row_time(kf.features().keypoints[i].pt.y), rate);
+            moved = std::max(moved, (corrected[i] - kf.features().undistorted[i]).norm());
+        }
+        kf.set_readout_correction(rate, std::move(corrected));
+    }
+    EXPECT_GT(moved, 5.0);  // pixels: the correction is not a no-op
+    const Bytes rolling = mapfile::encode(settings_, map_);
+    const std::size_t body = section_body(rolling, "rshu");
+    ASSERT_NE(body, 0u);
+    const mapfile::RouteMap loaded = mapfile::decode(rolling.data(), rolling.size(), "mem");
+    EXPECT_EQ(loaded.settings.readout_s, 0.03);
+    EXPECT_TRUE(loaded.extra_sections.empty());
+    expect_same_map(map_, *loaded.map);
+    EXPECT_EQ(mapfile::encode(loaded.settings, *loaded.map), rolling);
+
+    Bytes negative = rolling;
+    const double minus = -0.01;
+    std::memcpy(negative.data() + body, &minus, 8);
+    reseal(negative);
+    EXPECT_NE(decode_error(negative).find("readout out of range"), std::string::npos)
+        << decode_error(negative);
+
+    Bytes not_finite = rolling;
+    const double nan = std::nan("");
+    std::memcpy(not_finite.data() + body + 16, &nan, 8);
+    reseal(not_finite);
+    EXPECT_NE(decode_error(not_finite).find("rshu"), std::string::npos) << decode_error(not_finite);
+
+    Bytes short_count = rolling;
+    const std::uint64_t fewer = map_.keyframes_in_order().size() - 1;
+    std::memcpy(short_count.data() + body + 8, &fewer, 8);
+    reseal(short_count);
+    EXPECT_NE(decode_error(short_count).find("do not list each keyframe"), std::string::npos)
+        << decode_error(short_count);
 }
 
 TEST_F(MapFileTest, DroppingUnmatchedFeaturesKeepsEveryLinkAndShrinksTheFile) {

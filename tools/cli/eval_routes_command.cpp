@@ -45,8 +45,9 @@ struct EvalRoutesArgs {
     std::string textures, traj_dir, preset = "clean";
     std::vector<std::string> without;  // hardships of the preset left out (sim::SimPreset::without)
     bool no_photos = false, threaded = false, truth_check = false, localize = false;
-    bool real_time = false;  // threaded: frames rendered first, then given at the camera's rate
-    int features = 0;        // 0: the camera default (2000)
+    bool real_time = false;       // threaded: frames rendered first, then given at the camera's rate
+    bool ignore_readout = false;  // research: SLAM told of no rolling shutter
+    int features = 0;             // 0: the camera default (2000)
     int supersampling = sim::SimCamera{}.supersampling;
     int grey_jitter = 0;  // 0: off; else the seed of a one-level perturbation of each frame
     RecorderResearchArgs research;
@@ -153,8 +154,9 @@ RunResult record_one(const std::string& route, std::uint64_t seed, const std::st
     sim::SimCamera camera = preset.camera;
     camera.supersampling = a.supersampling;
     sim::Simulation simulation(preset.applied_to(spec), camera, sim::load_photos(photos), preset.effects);
-    camera::CameraSettings settings;
-    settings.camera = simulation.camera().pinhole();
+    camera::CameraSettings settings = simulation.camera_settings();
+    if (a.ignore_readout)
+        settings.readout_s = 0;
     if (a.features > 0)
         settings.orb.n_features = a.features;
     slam::Recorder recorder(settings, a.research.applied_to({.sequential = !a.threaded}));
@@ -414,6 +416,9 @@ void add_eval_routes(CLI::App* eval) {
         ->check(CLI::IsMember(sim::hardship_names()));
     cmd->add_option("--textures", a->textures, "folder of photos for textures (default ../shared/photos)");
     cmd->add_flag("--no-photos", a->no_photos, "procedural textures only");
+    cmd->add_flag("--ignore-readout", a->ignore_readout,
+                  "research: record as if the camera had a global shutter (its rolling shutter stays in the "
+                  "images), to measure what correcting it gives");
     cmd->add_option("--traj-dir", a->traj_dir,
                     "write each run's estimate, keyframes and truth here (TUM: ROUTE_seedN_est.txt, _kf.txt, "
                     "_truth.txt)")
