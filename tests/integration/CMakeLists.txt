@@ -50,5 +50,7 @@ blindnav_test(test_slam_recovery integration SOURCES test_slam_recovery.cpp
 blindnav_test(test_route_gap integration SOURCES test_route_gap.cpp
               LIBS blindnav_test_routes blindnav_session blindnav_slam blindnav_sim blindnav_eval blindnav_place
                    blindnav_mapfile blindnav_guidance opencv_imgproc)
+blindnav_test(test_rolling_shutter_route integration SOURCES test_rolling_shutter_route.cpp
+              LIBS blindnav_test_routes blindnav_slam blindnav_sim blindnav_eval blindnav_mapfile)
 blindnav_test(test_walk_start integration SOURCES test_walk_start.cpp
               LIBS blindnav_test_routes blindnav_session blindnav_slam blindnav_sim blindnav_eval opencv_imgproc)

@@ -73,10 +73,7 @@ RecordedRoute record_now(sim::Simulation& simulation) {
 }  // namespace
 
 camera::CameraSettings camera_settings(const sim::Simulation& simulation) {
-    camera::CameraSettings settings;
-    settings.camera = simulation.camera().pinhole();
-    settings.fps = simulation.camera().fps;
-    return settings;
+    return simulation.camera_settings();
 }
 
 std::unique_ptr<slam::Recorder> record_pass(sim::Simulation& simulation, const slam::RecorderOptions& options,
