@@ -36,6 +36,18 @@ void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::
     grid_ = feature::FeatureGrid(features_, width_, height_);
 }
 
+void Keyframe::refine_positions(const std::vector<RefinedPosition>& moves) {
+    if (moves.empty())
+        return;
+    for (const RefinedPosition& m : moves) {
+        features_.undistorted.at(m.feature) = m.ideal;
+        features_.keypoints.at(m.feature).pt =
+            cv::Point2f(static_cast<float>(m.image.x()), static_cast<float>(m.image.y()));
+        refined_.at(m.feature) = true;
+    }
+    grid_ = feature::FeatureGrid(features_, width_, height_);
+}
+
 void Keyframe::set_readout_correction(const Eigen::Vector3d& angular_velocity,
                                       std::vector<Eigen::Vector2d> corrected) {
     if (corrected.size() != features_.size())

@@ -49,8 +49,15 @@ class Keyframe {
     using Pyramid = std::shared_ptr<const std::vector<cv::Mat>>;
     const Pyramid& pyramid() const { return pyramid_; }
     void set_pyramid(Pyramid pyramid) { pyramid_ = std::move(pyramid); }
-    // Moves features to refined positions; the grid is rebuilt. For a camera without distortion only,
-    // where a keypoint and its undistorted position are the same pixel.
+    // Moves features to refined positions, in the image as read (the keypoint) and as SLAM sees it
+    // (undistorted, corrected for a rolling shutter); the grid is rebuilt.
+    struct RefinedPosition {
+        std::size_t feature;
+        Eigen::Vector2d image, ideal;
+    };
+    void refine_positions(const std::vector<RefinedPosition>& moves);
+    // The same for a camera whose image is the ideal one (no distortion, a global shutter): a
+    // keypoint and its undistorted position are the same pixel.
     void refine_positions(const std::vector<std::pair<std::size_t, Eigen::Vector2d>>& moves);
     // Whether the feature was moved by refine_positions (aligned to an earlier view of its point).
     bool refined(std::size_t feature) const { return refined_[feature]; }

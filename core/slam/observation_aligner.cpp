@@ -34,7 +34,8 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
     const camera::PinholeCamera& cam = ctx_.camera;
     const std::vector<cv::Mat>& levels = *kf.pyramid();
     const cv::Mat& full = levels.front();
-    std::vector<std::pair<std::size_t, Eigen::Vector2d>> moves;
+    std::vector<std::pair<std::size_t, Eigen::Vector2d>> moves;  // for an ideal image
+    std::vector<data::Keyframe::RefinedPosition> moved;          // otherwise
     for (std::size_t i = 0; i < kf.points().size(); ++i) {
         const data::MapPoint* point = map.point(kf.point(i));
         if (point == nullptr || point->bad() || !tried_.insert({kf.id(), i}).second)
@@ -66,15 +67,21 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
         if (in_ref.z() <= 0)
             continue;
         // The warp: the reference pixel's neighbourhood on a plane facing the reference camera at
-        // the point's depth, seen from this keyframe.
+        // the point's depth, seen from this keyframe; from image as read to image as read (through
+        // the lens and the rows' times of each view, ctx_.image).
         const Eigen::Isometry3d ref_to_cur = kf.world_to_camera() * ref->world_to_camera().inverse();
-        const auto to_current = [&](const Eigen::Vector2d& u) {
+        const camera::ImageModel& image = ctx_.image;
+        const auto to_current = [&](const Eigen::Vector2d& ref_image_px) {
+            const Eigen::Vector2d u = image.to_ideal(ref_image_px, ref->angular_velocity());
             const Eigen::Vector3d x =
                 ref_to_cur * Eigen::Vector3d((u.x() - cam.cx()) / cam.fx() * in_ref.z(),
                                              (u.y() - cam.cy()) / cam.fy() * in_ref.z(), in_ref.z());
-            return Eigen::Vector2d(cam.fx() * x.x() / x.z() + cam.cx(), cam.fy() * x.y() / x.z() + cam.cy());
+            return image.to_image(
+                Eigen::Vector2d(cam.fx() * x.x() / x.z() + cam.cx(), cam.fy() * x.y() / x.z() + cam.cy()),
+                kf.angular_velocity());
         };
-        const Eigen::Vector2d ref_px = ref->features().undistorted[ref_feature];
+        const Eigen::Vector2d ref_px =
+            image.to_image(ref->features().undistorted[ref_feature], ref->angular_velocity());
         const Eigen::Vector2d centre = to_current(ref_px);
         constexpr double kStep = 2.0;  // pixels, finite difference
         Eigen::Matrix2d full_affine;
@@ -91,15 +98,24 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
         const Eigen::Matrix2d affine =
             feature::level_ratio(size, cur_img.size()).cwiseInverse().asDiagonal() * full_affine *
             feature::level_ratio(size, ref_img.size()).asDiagonal();
-        Eigen::Vector2d cur_px = feature::full_to_level(kf.features().undistorted[i], size, cur_img.size());
+        Eigen::Vector2d cur_px = feature::full_to_level(
+            image.to_image(kf.features().undistorted[i], kf.angular_velocity()), size, cur_img.size());
         // A mismatch keeps its detected position: on real roads it is more often a wrong warp (a
         // surface far from facing the camera) than a wrong match.
         if (match::align_patch(ref_img, feature::full_to_level(ref_px, size, ref_img.size()), affine, cur_img,
                                cur_px) == match::PatchAlignment::aligned) {
             aligned_.insert({kf.id(), i});
-            moves.emplace_back(i, feature::level_to_full(cur_px, size, cur_img.size()));
+            const Eigen::Vector2d at = feature::level_to_full(cur_px, size, cur_img.size());
+            if (image.identity()) {
+                moves.emplace_back(i, at);
+            } else {
+                // As the map file derives it on loading: from the keypoint as stored (floats).
+                const Eigen::Vector2d stored(static_cast<float>(at.x()), static_cast<float>(at.y()));
+                moved.push_back({i, stored, image.to_ideal(stored, kf.angular_velocity())});
+            }
         }
     }
+    kf.refine_positions(moved);
     kf.refine_positions(moves);
 }
 

@@ -5,7 +5,8 @@
 // map drifts as far as the recorded one on the turning routes (issue 4's notes of 2026-12-17).
 // Each new observation is moved to where its patch matches the patch of the point's most alike
 // earlier view (the first view, or one aligned already), warped by the relative pose at the
-// point's depth; see match::align_patch.
+// point's depth; see match::align_patch. The patches are the images as read: a distorted lens and
+// a rolling shutter's rows are taken into account both ways (SlamContext::image).
 //
 // Views are kept as image pyramids for the last `window` keyframes only (about 1 MB each at
 // 640x480), then released: views older than that are not used as references.

@@ -26,10 +26,7 @@ TrackerOptions tracker_options(double fps, const RecorderOptions& options) {
 
 Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions options)
     : options_(options),
-      // The aligner moves observations in the image as read: only where that is where SLAM sees
-      // them (no distortion, no rolling shutter to correct).
-      aligning_(options.align_observations && settings.camera.distortion().is_zero() &&
-                !(settings.readout_s > 0)),
+      aligning_(options.align_observations),
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
       mapper_(ctx_, map_, aligning_),
@@ -324,6 +321,8 @@ const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
             f.note = "localized after initialization";
             f.backfilled = true;
             f.segment = rec.segment;
+            if (options_.refine_frame_poses)
+                f.sightings = b.sightings;
         }
     }
     tracking.unlock();

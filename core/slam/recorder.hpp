@@ -182,7 +182,7 @@ class Recorder {
 
     SlamContext ctx_;
     RecorderOptions options_;
-    bool aligning_;  // options_.align_observations, for a camera without distortion or rolling shutter
+    bool aligning_;  // options_.align_observations
     data::Map map_;
     feature::OrbExtractor extractor_;
     feature::OrbExtractor init_extractor_;  // twice the features, until the map exists (as ORB-SLAM)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/camera/camera_settings.hpp"
+#include "core/camera/image_model.hpp"
 #include "core/camera/pinhole_camera.hpp"
 #include "core/camera/rolling_shutter.hpp"
 #include "core/feature/orb_extractor.hpp"
@@ -15,6 +16,8 @@ struct SlamContext {
     // Features of a rolling-shutter camera are moved to where the middle row would have seen them
     // (Frame::as_read keeps where they were read): see correct_rolling_shutter.
     camera::RollingShutter shutter;
+    // The image as read (lens and shutter) against the ideal pixels: for work on the image itself.
+    camera::ImageModel image;
     int width = 0, height = 0;
     double scale_factor = 1.2;
     std::vector<double> level_scales;  // scale of each pyramid level
@@ -41,6 +44,7 @@ inline SlamContext make_slam_context(const camera::CameraSettings& settings,
     c.width = cam.width();
     c.height = cam.height();
     c.shutter = camera::RollingShutter(settings.readout_s, cam.height());
+    c.image = camera::ImageModel(cam, c.shutter);
     c.scale_factor = extractor.scale_factor();
     c.level_scales = extractor.scales();
     c.level_sigma2 = extractor.sigma2();

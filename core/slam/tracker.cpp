@@ -61,6 +61,16 @@ void Tracker::start_over(bool abandon_current) {
     state_ = TrackingState::initializing;
     init_reference_.reset();
     init_frames_.clear();
+    // A young map given up leaves its frames without a pose: the next map tries them again.
+    before_reference_.clear();
+    if (abandon_current)
+        before_reference_.swap(young_frames_);
+    young_frames_.clear();
+    for (Frame& f : lost_frames_)
+        before_reference_.push_back(std::move(f));
+    lost_frames_.clear();
+    while (before_reference_.size() > kInitMaxBackfill)
+        before_reference_.pop_front();
     velocity_.reset();
     reference_kf_ = data::kNone;
     last_inliers_ = 0;
@@ -116,6 +126,10 @@ TrackResult Tracker::track(Frame frame) {
     }
     if (!ok) {
         ++frames_lost_;
+        lost_frames_.push_back(frame);
+        lost_frames_.back().pyramid.reset();
+        if (lost_frames_.size() > kInitMaxBackfill)
+            lost_frames_.pop_front();
         state_ = TrackingState::lost;
         velocity_.reset();
         r.state = TrackingState::lost;
@@ -143,10 +157,12 @@ TrackResult Tracker::track(Frame frame) {
         // Back in the map: the new segment's initialization is given up.
         init_reference_.reset();
         init_frames_.clear();
+        before_reference_.clear();
         r.note = "relocalized in the map";
     }
     last_inliers_ = r.inliers;
     frames_lost_ = 0;
+    lost_frames_.clear();
     // The last frame before a relocalization may be seconds old: its motion to this one is no
     // frame's velocity (after a 2 s blackout it put the next frame 1.9 m ahead, where a wrong pose
     // was tracked on far points). The next frame is looked for where this one is, from this
@@ -197,6 +213,17 @@ TrackResult Tracker::track(Frame frame) {
         r.note = "relocalized; confirming the pose";
         r.sightings.clear();
     }
+    {
+        auto lock = map_.lock();
+        if (map_.keyframes_in_order(segment_).size() < options_.young_segment_keyframes) {
+            young_frames_.push_back(frame);
+            young_frames_.back().pyramid.reset();
+            if (young_frames_.size() > kInitMaxBackfill)
+                young_frames_.pop_front();
+        } else {
+            young_frames_.clear();
+        }
+    }
     keep_as_last(std::move(frame));
     return r;
 }
@@ -209,6 +236,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         return r;
     }
     if (!init_reference_) {
+        retire_reference();
         init_reference_ = frame;
         init_reference_->pyramid = kept_pyramid(frame);
         init_search_centres_ = frame.features.undistorted;
@@ -220,6 +248,7 @@ TrackResult Tracker::initialize(Frame& frame) {
                                                         init_search_centres_, kInitWindow);
     const int count = static_cast<int>(std::count_if(m12.begin(), m12.end(), [](int j) { return j >= 0; }));
     if (count < 100) {
+        retire_reference();
         init_reference_ = frame;
         init_reference_->pyramid = kept_pyramid(frame);
         init_search_centres_ = frame.features.undistorted;
@@ -248,6 +277,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         initial = create_initial_map(ctx_, map_, *init_reference_, frame, *tv, segment_, &why);
         if (!initial) {
             r.note = why;
+            retire_reference();
             init_reference_.reset();
             return r;
         }
@@ -261,6 +291,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         // The reference frame is the first keyframe itself: report it tracked too.
         r.backfilled.push_back({init_reference_->index, initial->first, Eigen::Isometry3d::Identity()});
         backfill(r, initial->first, initial->second, frame.index);
+        backtrack(r, initial->first, initial->second);
     }
     on_keyframe_(initial->first);
     on_keyframe_(initial->second);
@@ -309,6 +340,62 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
         }
     }
     init_frames_.clear();
+}
+
+void Tracker::retire_reference() {
+    if (init_reference_) {
+        before_reference_.push_back(std::move(*init_reference_));
+        before_reference_.back().pyramid.reset();
+        init_reference_.reset();
+    }
+    for (Frame& f : init_frames_)
+        before_reference_.push_back(std::move(f));
+    init_frames_.clear();
+    while (before_reference_.size() > kInitMaxBackfill)
+        before_reference_.pop_front();
+}
+
+// The frames before the first keyframe's, seen while no map could be made yet (a helper turning on
+// the spot before walking off): localized backwards in time against the first map, each from the
+// pose of the one after it, as long as they share enough of its points.
+void Tracker::backtrack(TrackResult& r, data::KeyframeId first, data::KeyframeId second) {
+    const data::Keyframe* k1 = map_.keyframe(first);
+    const data::Keyframe* k2 = map_.keyframe(second);
+    const Eigen::Isometry3d t1 = k1->world_to_camera();
+    Eigen::Isometry3d pose = t1;
+    std::uint64_t next_index = k1->frame_index();
+    for (auto it = before_reference_.rbegin(); it != before_reference_.rend(); ++it) {
+        Frame& f = *it;
+        if (f.index + 1 != next_index)
+            break;  // a frame is missing between (too few features): no pose to start from
+        f.world_to_camera = pose;
+        f.reset_matches();
+        std::vector<match::ProjectedPoint> pts;
+        for (const data::Keyframe* kf : {k1, k2}) {
+            for (std::size_t i = 0; i < kf->points().size(); ++i) {
+                const data::MapPoint* p = map_.point(kf->point(i));
+                if (p == nullptr)
+                    continue;
+                const auto px = pixel_in_image(ctx_, f.world_to_camera, p->position());
+                if (!px)
+                    continue;
+                const int level = kf->features().keypoints[i].octave;
+                pts.push_back({p->id(), *px, level, p->descriptor(),
+                               30.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
+            }
+        }
+        match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
+        if (optimize_and_prune(f) < options_.min_inliers)
+            break;
+        // A head turns a few degrees between frames: a jump further is a wrong pose.
+        const Eigen::Isometry3d step = f.world_to_camera * pose.inverse();
+        if (Eigen::AngleAxisd(step.linear()).angle() > 0.2 || step.translation().norm() > 0.3)
+            break;
+        pose = f.world_to_camera;
+        next_index = f.index;
+        r.backfilled.push_back({f.index, first, f.world_to_camera * t1.inverse(), sightings_of(f)});
+    }
+    before_reference_.clear();
 }
 
 int Tracker::optimize_and_prune(Frame& frame) {

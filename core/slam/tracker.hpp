@@ -4,6 +4,7 @@
 // pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost, and
 // when that fails for a second starts a new map segment (TrackerOptions::new_segment_after_frames).
 
+#include <deque>
 #include <functional>
 #include <map>
 #include <optional>
@@ -36,6 +37,7 @@ struct TrackResult {
         std::uint64_t index;
         data::KeyframeId reference;
         Eigen::Isometry3d camera_from_reference;
+        std::vector<PointSighting> sightings = {};  // the points its pose rests on (solved again at the end)
     };
     std::vector<Backfilled> backfilled;
 };
@@ -96,6 +98,10 @@ class Tracker {
     bool has_live_map() const;
     void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second,
                   std::uint64_t second_index);
+    // Keeps the initialization's reference and the frames after it among the frames before the
+    // reference (before_reference_), as a new reference replaces it.
+    void retire_reference();
+    void backtrack(TrackResult& result, data::KeyframeId first, data::KeyframeId second);
     bool track_with_motion_model(Frame& frame);
     bool track_reference_keyframe(Frame& frame);
     bool relocalize(Frame& frame);
@@ -116,6 +122,9 @@ class Tracker {
     std::optional<Frame> init_reference_;
     std::vector<Eigen::Vector2d> init_search_centres_;  // where each reference feature was last matched
     std::vector<Frame> init_frames_;                    // frames after the reference, for backfilling
+    std::deque<Frame> before_reference_;  // earlier frames of the initialization, newest last (backtrack)
+    std::deque<Frame> young_frames_;      // the frames tracked while the segment is young, newest last
+    std::deque<Frame> lost_frames_;       // the frames lost since the last tracked one, newest last
     Frame last_;
     // A rolling shutter's correction; its last pose as read (last_'s for a global shutter) is
     // what the motion model predicts from.

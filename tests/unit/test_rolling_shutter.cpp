@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "core/camera/image_model.hpp"
 #include "core/camera/rolling_shutter.hpp"
 #include "core/sim/camera_effects.hpp"
 
@@ -74,6 +75,33 @@ TEST(RollingShutter, TheCorrectionPutsASkewedEdgeBackWhereTheMiddleRowSawIt) {
     }
     EXPECT_GT(worst_before, 12.0);  // 500 px * 2 rad/s * 15 ms
     EXPECT_LT(worst_after, 0.6);
+}
+
+// The image as read through a barrel lens and a rolling shutter, against the ideal pixels: the two
+// directions undo each other, the correction is as large as the skew, and with neither lens nor
+// shutter nothing moves at all.
+TEST(ImageModel, TheImageAsReadAndTheIdealPixelsMapBothWays) {
+    const camera::PinholeCamera lens(500, 500, 320, 240, 640, 480, {-0.3, 0.08, 0, 0, 0});
+    const camera::ImageModel model(lens, camera::RollingShutter(kReadout, 480));
+    const Eigen::Vector3d w(0.3, -2.0, 0.2);
+    double worst = 0, largest_move = 0;
+    for (double y = 10; y < 480; y += 47) {
+        for (double x = 10; x < 640; x += 61) {
+            const Eigen::Vector2d image(x, y);
+            const Eigen::Vector2d ideal = model.to_ideal(image, w);
+            worst = std::max(worst, (model.to_image(ideal, w) - image).norm());
+            // The shutter's part alone: against the same pixel through the lens only.
+            const Eigen::Vector2d lens_only = lens.undistorted_pixel(image);
+            largest_move = std::max(largest_move, (ideal - lens_only).norm());
+        }
+    }
+    EXPECT_LT(worst, 1e-3);
+    EXPECT_GT(largest_move, 12.0);
+    EXPECT_FALSE(model.identity());
+    const camera::ImageModel ideal_camera(kCamera, camera::RollingShutter());
+    EXPECT_TRUE(ideal_camera.identity());
+    EXPECT_EQ(ideal_camera.to_ideal({123.25, 45.5}, w), Eigen::Vector2d(123.25, 45.5));
+    EXPECT_EQ(ideal_camera.to_image({123.25, 45.5}, w), Eigen::Vector2d(123.25, 45.5));
 }
 
 }  // namespace
