@@ -18,6 +18,10 @@ std::optional<InitialMap> create_initial_map(const SlamContext& ctx, data::Map& 
     k2.set_pyramid(kept_pyramid(second));
     k1.set_segment(segment);
     k2.set_segment(segment);
+    for (auto [kf, frame] : {std::pair{&k1, &first}, std::pair{&k2, &second}}) {
+        if (!frame->row_time.empty())
+            kf->set_readout_correction(frame->angular_velocity, frame->features.undistorted);
+    }
     std::vector<data::PointId> created;
     for (std::size_t i = 0; i < tv.points.size(); ++i) {
         data::MapPoint& p = map.add_point(tv.points[i], k1.id());

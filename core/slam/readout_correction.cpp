@@ -6,10 +6,9 @@
 #include "core/slam/map_tracking.hpp"
 
 namespace blindnav::slam {
-namespace {
-
-// Per axis, the median of the rates (the newest when there are fewer than three).
 Eigen::Vector3d median_rate(const std::deque<Eigen::Vector3d>& rates) {
+    if (rates.empty())
+        return Eigen::Vector3d::Zero();
     if (rates.size() < 3)
         return rates.back();
     Eigen::Vector3d m;
@@ -19,8 +18,6 @@ Eigen::Vector3d median_rate(const std::deque<Eigen::Vector3d>& rates) {
     }
     return m;
 }
-
-}  // namespace
 
 void ReadoutCorrection::restart(const Frame& frame) {
     last_pose_ = frame.world_to_camera;

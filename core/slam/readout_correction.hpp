@@ -23,6 +23,9 @@
 
 namespace blindnav::slam {
 
+// Per axis, the median of the last three rates (the newest when there are fewer; zero for none).
+Eigen::Vector3d median_rate(const std::deque<Eigen::Vector3d>& rates);
+
 class ReadoutCorrection {
   public:
     // `frame` was just tracked from its rows as read (frame.world_to_camera), on `inliers` points,

@@ -66,6 +66,8 @@ void Tracker::start_over(bool abandon_current) {
     if (abandon_current)
         before_reference_.swap(young_frames_);
     young_frames_.clear();
+    init_previous_.reset();
+    init_rates_.clear();
     for (Frame& f : lost_frames_)
         before_reference_.push_back(std::move(f));
     lost_frames_.clear();
@@ -235,6 +237,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         r.note = "too few features (" + std::to_string(frame.features.size()) + ")";
         return r;
     }
+    correct_while_initializing(frame);
     if (!init_reference_) {
         retire_reference();
         init_reference_ = frame;
@@ -298,6 +301,8 @@ TrackResult Tracker::initialize(Frame& frame) {
     state_ = TrackingState::ok;
     velocity_.reset();
     readout_.restart(frame);
+    init_previous_.reset();
+    init_rates_.clear();
     keep_as_last(std::move(frame));
     init_reference_.reset();
     r.state = TrackingState::ok;
@@ -340,6 +345,43 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
         }
     }
     init_frames_.clear();
+}
+
+void Tracker::correct_while_initializing(Frame& frame) {
+    if (!ctx_.shutter.active())
+        return;
+    // With no map, the rate comes from the rotation that best carries the last frame's features
+    // (as read) onto this one's: the turn on the spot a recording may begin with is what skews
+    // the rows, and what a skew would pass off as parallax. The camera's move between two
+    // frames is small against its turn there; walking, the rate is small either way.
+    const double since = init_previous_ ? frame.stamp - init_previous_->stamp : 0.0;
+    if (since > 0 && since < 0.1) {
+        const std::vector<int> m = match::match_in_window(
+            init_previous_->features, frame.features, frame.grid, init_previous_->as_read, kInitWindow / 2.0);
+        std::vector<Eigen::Vector2d> x1, x2;
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            if (m[i] < 0)
+                continue;
+            x1.push_back(init_previous_->as_read[i]);
+            x2.push_back(frame.as_read[static_cast<std::size_t>(m[i])]);
+        }
+        if (x1.size() >= 50) {
+            Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+            turn.linear() = solve::fit_rotation(ctx_.camera, x1, x2).rotation;
+            init_rates_.push_back(
+                camera::angular_velocity_between(Eigen::Isometry3d::Identity(), turn, since));
+            if (init_rates_.size() > 3)
+                init_rates_.pop_front();
+        } else {
+            init_rates_.clear();
+        }
+    } else {
+        init_rates_.clear();
+    }
+    init_previous_ = frame;
+    init_previous_->pyramid.reset();
+    if (!init_rates_.empty())
+        correct_rolling_shutter(ctx_, frame, median_rate(init_rates_));
 }
 
 void Tracker::retire_reference() {

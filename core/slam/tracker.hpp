@@ -101,6 +101,9 @@ class Tracker {
     // Keeps the initialization's reference and the frames after it among the frames before the
     // reference (before_reference_), as a new reference replaces it.
     void retire_reference();
+    // A rolling shutter's frame corrected for the rate of turn since the last frame seen while
+    // initializing (no map to track against yet).
+    void correct_while_initializing(Frame& frame);
     void backtrack(TrackResult& result, data::KeyframeId first, data::KeyframeId second);
     bool track_with_motion_model(Frame& frame);
     bool track_reference_keyframe(Frame& frame);
@@ -125,6 +128,8 @@ class Tracker {
     std::deque<Frame> before_reference_;  // earlier frames of the initialization, newest last (backtrack)
     std::deque<Frame> young_frames_;      // the frames tracked while the segment is young, newest last
     std::deque<Frame> lost_frames_;       // the frames lost since the last tracked one, newest last
+    std::optional<Frame> init_previous_;  // the last frame seen while initializing (rolling shutter)
+    std::deque<Eigen::Vector3d> init_rates_;
     Frame last_;
     // A rolling shutter's correction; its last pose as read (last_'s for a global shutter) is
     // what the motion model predicts from.

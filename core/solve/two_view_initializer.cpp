@@ -100,8 +100,13 @@ Eigen::Vector3d bearing(const camera::PinholeCamera& cam, const Eigen::Vector2d&
 
 double rotation_residual_px(const camera::PinholeCamera& cam, const std::vector<Eigen::Vector2d>& x1,
                             const std::vector<Eigen::Vector2d>& x2) {
+    return fit_rotation(cam, x1, x2).median_residual_px;
+}
+
+RotationFit fit_rotation(const camera::PinholeCamera& cam, const std::vector<Eigen::Vector2d>& x1,
+                         const std::vector<Eigen::Vector2d>& x2) {
     if (x1.size() < 3)
-        return 0;
+        return {};
     std::vector<Eigen::Vector3d> b1, b2;
     for (std::size_t k = 0; k < x1.size(); ++k) {
         b1.push_back(bearing(cam, x1[k]));
@@ -136,7 +141,7 @@ double rotation_residual_px(const camera::PinholeCamera& cam, const std::vector<
     }
     std::nth_element(residuals.begin(), residuals.begin() + static_cast<long>(residuals.size() / 2),
                      residuals.end());
-    return residuals[residuals.size() / 2] * 0.5 * (cam.fx() + cam.fy());
+    return {r, residuals[residuals.size() / 2] * 0.5 * (cam.fx() + cam.fy())};
 }
 
 std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& cam,

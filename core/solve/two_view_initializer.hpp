@@ -36,8 +36,16 @@ struct TwoViewOptions {
     double min_rotation_residual_deg = 0.2;
 };
 
-// The median distance (pixels, at the camera's focal length) of x2 from x1 carried by the pure
-// rotation that best explains all pairs: how much the camera's move, not its turn, shows.
+// The pure rotation that best explains the pairs (camera 2 from camera 1: bearings of image 1 to
+// those of image 2), fitted robustly, and the median distance (pixels, at the camera's focal
+// length) of x2 from x1 carried by it.
+struct RotationFit {
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    double median_residual_px = 0;
+};
+RotationFit fit_rotation(const camera::PinholeCamera& camera, const std::vector<Eigen::Vector2d>& x1,
+                         const std::vector<Eigen::Vector2d>& x2);
+// fit_rotation's residual: how much the camera's move, not its turn, shows.
 double rotation_residual_px(const camera::PinholeCamera& camera, const std::vector<Eigen::Vector2d>& x1,
                             const std::vector<Eigen::Vector2d>& x2);
 
