@@ -5,7 +5,8 @@
 camera:
   source: v4l2                 # v4l2 (the glasses' camera) | replay (a recorded sequence)
   device: /dev/video0          # V4L2 device (udev gives the glasses' camera a stable /dev/blindnav-camera)
-  calibration: /etc/blindnav/camera.yaml   # ORB-SLAM or OpenCV camera YAML: size, fps, intrinsics, ORB settings
+  calibration: /etc/blindnav/camera.yaml   # ORB-SLAM or OpenCV camera YAML: size, fps, intrinsics, ORB settings,
+                               # and for a rolling-shutter sensor Camera.readout (s, top row to bottom row)
   replay: ""                   # for source: replay, a TUM / KITTI / EuRoC folder, image folder or video
   real_time: true              # replay paced by its timestamps; false: as fast as the pipeline takes frames
   retry_s: 2                   # reopen a vanished camera this often

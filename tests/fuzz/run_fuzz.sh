@@ -14,7 +14,8 @@ flags="-std=c++20 -O1 -g -I$src -I/usr/include/eigen3 -I/usr/include/opencv4"
 sanitize="-fsanitize=address,undefined"
 sources="core/mapfile/map_file.cpp core/mapfile/byte_stream.cpp core/data/map.cpp core/data/keyframe.cpp
   core/data/map_point.cpp core/feature/feature_grid.cpp core/feature/brief_pattern.cpp
-  core/camera/pinhole_camera.cpp core/camera/camera_settings.cpp tests/support/map_fixture.cpp
+  core/camera/pinhole_camera.cpp core/camera/camera_settings.cpp core/camera/rolling_shutter.cpp
+  tests/support/map_fixture.cpp
   tests/fuzz/make_seed.cpp tests/fuzz/fuzz_map_file.cpp"
 libs="-lopencv_core -lz $(pkg-config --libs absl_flat_hash_map)"
 echo "fuzz: building with $cxx"

@@ -1,6 +1,7 @@
 #include "core/camera/camera_settings.hpp"
 
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 #include <opencv2/core/persistence.hpp>
@@ -139,6 +140,15 @@ TEST(CameraSettings, SaveLoadRoundTrip) {
     EXPECT_EQ(a.fps, b.fps);
     EXPECT_EQ(a.orb.scale_factor, b.orb.scale_factor);
     EXPECT_EQ(a.orb.min_th_fast, b.orb.min_th_fast);
+    EXPECT_EQ(b.readout_s, 0.0);  // a global shutter unless the file says otherwise
+    // A rolling shutter's readout round-trips; a global shutter's file does not name it.
+    std::ifstream written(dir.file("b.yaml"));
+    const std::string text((std::istreambuf_iterator<char>(written)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text.find("readout"), std::string::npos);
+    CameraSettings rolling = a;
+    rolling.readout_s = 0.0275;
+    save_camera_settings(rolling, dir.file("c.yaml"));
+    EXPECT_EQ(load_camera_settings(dir.file("c.yaml")).readout_s, 0.0275);
 }
 
 TEST(CameraSettings, ClearErrors) {
@@ -163,6 +173,10 @@ TEST(CameraSettings, ClearErrors) {
     expect_error_naming(path, "Camera.fx");
     with("ORBextractor.nLevels: 6", "ORBextractor.nLevels: 0");
     expect_error_naming(path, "ORBextractor.nLevels");
+    with("Camera.fx: 500.5", "Camera.fx: 500.5\nCamera.readout: 0.5");  // longer than a frame at 30 fps
+    expect_error_naming(path, "Camera.readout");
+    with("Camera.fx: 500.5", "Camera.fx: 500.5\nCamera.readout: -0.01");
+    expect_error_naming(path, "Camera.readout");
     with("Camera.width: 640", "Camera.width: 64.5");
     expect_error_naming(path, "Camera.width");
     write(path, "this: [is not: valid");
