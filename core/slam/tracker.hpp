@@ -3,6 +3,8 @@
 // frame, falling back to the reference keyframe, then refined against the local map with a robust
 // pose-only optimization; decides when a frame becomes a keyframe; relocalizes when lost, and
 // when that fails for a second starts a new map segment (TrackerOptions::new_segment_after_frames).
+// tracker.cpp tracks; tracker_start.cpp makes the first map of a segment and localizes the frames
+// seen before it.
 
 #include <deque>
 #include <functional>
@@ -113,6 +115,11 @@ class Tracker {
     void keep_as_last(Frame&& frame);
     bool need_keyframe(const Frame& frame, int inliers) const;
     data::KeyframeId create_keyframe(const Frame& frame);
+
+    // Frames held without a pose for later (backfill, backtrack): the older ones are left without
+    // a pose rather than held without bound (about 0.1 MB each; a helper standing still keeps the
+    // initialization's reference).
+    static constexpr std::size_t kMaxHeldFrames = 300;
 
     const SlamContext& ctx_;
     data::Map& map_;
