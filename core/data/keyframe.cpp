@@ -26,14 +26,11 @@ Keyframe::Keyframe(KeyframeId id, std::uint64_t frame_index, Timestamp stamp, fe
 }
 
 void Keyframe::refine_positions(const std::vector<std::pair<std::size_t, Eigen::Vector2d>>& moves) {
-    if (moves.empty())
-        return;
-    for (const auto& [i, px] : moves) {
-        features_.undistorted.at(i) = px;
-        features_.keypoints.at(i).pt = cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y()));
-        refined_.at(i) = true;
-    }
-    grid_ = feature::FeatureGrid(features_, width_, height_);
+    std::vector<RefinedPosition> both;
+    both.reserve(moves.size());
+    for (const auto& [i, px] : moves)
+        both.push_back({i, px, px});
+    refine_positions(both);
 }
 
 void Keyframe::refine_positions(const std::vector<RefinedPosition>& moves) {

@@ -34,8 +34,7 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
     const camera::PinholeCamera& cam = ctx_.camera;
     const std::vector<cv::Mat>& levels = *kf.pyramid();
     const cv::Mat& full = levels.front();
-    std::vector<std::pair<std::size_t, Eigen::Vector2d>> moves;  // for an ideal image
-    std::vector<data::Keyframe::RefinedPosition> moved;          // otherwise
+    std::vector<data::Keyframe::RefinedPosition> moves;
     for (std::size_t i = 0; i < kf.points().size(); ++i) {
         const data::MapPoint* point = map.point(kf.point(i));
         if (point == nullptr || point->bad() || !tried_.insert({kf.id(), i}).second)
@@ -107,15 +106,14 @@ void ObservationAligner::align_keyframe(data::Map& map, data::Keyframe& kf, data
             aligned_.insert({kf.id(), i});
             const Eigen::Vector2d at = feature::level_to_full(cur_px, size, cur_img.size());
             if (image.identity()) {
-                moves.emplace_back(i, at);
+                moves.push_back({i, at, at});
             } else {
                 // As the map file derives it on loading: from the keypoint as stored (floats).
                 const Eigen::Vector2d stored(static_cast<float>(at.x()), static_cast<float>(at.y()));
-                moved.push_back({i, stored, image.to_ideal(stored, kf.angular_velocity())});
+                moves.push_back({i, stored, image.to_ideal(stored, kf.angular_velocity())});
             }
         }
     }
-    kf.refine_positions(moved);
     kf.refine_positions(moves);
 }
 

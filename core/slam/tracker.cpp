@@ -57,10 +57,8 @@ void Tracker::start_over(bool abandon_current) {
     init_previous_.reset();
     init_rates_.clear();
     for (Frame& f : lost_frames_)
-        before_reference_.push_back(std::move(f));
+        hold(before_reference_, std::move(f));
     lost_frames_.clear();
-    while (before_reference_.size() > kMaxHeldFrames)
-        before_reference_.pop_front();
     velocity_.reset();
     reference_kf_ = data::kNone;
     last_inliers_ = 0;
@@ -116,10 +114,7 @@ TrackResult Tracker::track(Frame frame) {
     }
     if (!ok) {
         ++frames_lost_;
-        lost_frames_.push_back(frame);
-        lost_frames_.back().pyramid.reset();
-        if (lost_frames_.size() > kMaxHeldFrames)
-            lost_frames_.pop_front();
+        hold(lost_frames_, frame);
         state_ = TrackingState::lost;
         velocity_.reset();
         r.state = TrackingState::lost;
@@ -206,10 +201,7 @@ TrackResult Tracker::track(Frame frame) {
     {
         auto lock = map_.lock();
         if (map_.keyframes_in_order(segment_).size() < options_.young_segment_keyframes) {
-            young_frames_.push_back(frame);
-            young_frames_.back().pyramid.reset();
-            if (young_frames_.size() > kMaxHeldFrames)
-                young_frames_.pop_front();
+            hold(young_frames_, frame);
         } else {
             young_frames_.clear();
         }

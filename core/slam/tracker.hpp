@@ -107,6 +107,13 @@ class Tracker {
     // initializing (no map to track against yet).
     void correct_while_initializing(Frame& frame);
     void backtrack(TrackResult& result, data::KeyframeId first, data::KeyframeId second);
+    // Matches the points of the first two keyframes into `frame` from its pose (within `radius`
+    // pixels at level 0) and refines the pose; returns the inliers.
+    int localize_in_first_map(Frame& frame, const data::Keyframe& k1, const data::Keyframe& k2,
+                              double radius);
+    // Appends a frame kept for later (its shallow pyramid dropped), the oldest dropped beyond
+    // kMaxHeldFrames.
+    static void hold(std::deque<Frame>& frames, Frame frame);
     bool track_with_motion_model(Frame& frame);
     bool track_reference_keyframe(Frame& frame);
     bool relocalize(Frame& frame);
@@ -131,7 +138,7 @@ class Tracker {
     TrackingState state_ = TrackingState::initializing;
     std::optional<Frame> init_reference_;
     std::vector<Eigen::Vector2d> init_search_centres_;  // where each reference feature was last matched
-    std::vector<Frame> init_frames_;                    // frames after the reference, for backfilling
+    std::deque<Frame> init_frames_;                     // frames after the reference, for backfilling
     std::deque<Frame> before_reference_;  // earlier frames of the initialization, newest last (backtrack)
     std::deque<Frame> young_frames_;      // the frames tracked while the segment is young, newest last
     std::deque<Frame> lost_frames_;       // the frames lost since the last tracked one, newest last

@@ -54,10 +54,7 @@ TrackResult Tracker::initialize(Frame& frame) {
         solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
     if (!tv) {
         r.note = why;
-        if (init_frames_.size() >= kMaxHeldFrames)
-            init_frames_.erase(init_frames_.begin());
-        init_frames_.push_back(frame);
-        init_frames_.back().pyramid.reset();
+        hold(init_frames_, frame);
         return r;
     }
     std::optional<InitialMap> initial;
@@ -97,6 +94,27 @@ TrackResult Tracker::initialize(Frame& frame) {
     return r;
 }
 
+int Tracker::localize_in_first_map(Frame& f, const data::Keyframe& k1, const data::Keyframe& k2,
+                                   double radius) {
+    f.reset_matches();
+    std::vector<match::ProjectedPoint> pts;
+    for (const data::Keyframe* kf : {&k1, &k2}) {
+        for (std::size_t i = 0; i < kf->points().size(); ++i) {
+            const data::MapPoint* p = map_.point(kf->point(i));
+            if (p == nullptr)
+                continue;
+            const auto px = pixel_in_image(ctx_, f.world_to_camera, p->position());
+            if (!px)
+                continue;
+            const int level = kf->features().keypoints[i].octave;
+            pts.push_back({p->id(), *px, level, p->descriptor(),
+                           radius * ctx_.level_scales[static_cast<std::size_t>(level)]});
+        }
+    }
+    match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
+    return optimize_and_prune(f);
+}
+
 // The frames between the two initial keyframes were seen before any map existed: localize them now
 // against it, starting from a pose interpolated between the two keyframes.
 void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId second,
@@ -110,23 +128,7 @@ void Tracker::backfill(TrackResult& r, data::KeyframeId first, data::KeyframeId 
                          static_cast<double>(second_index - k1->frame_index());
         f.world_to_camera.linear() = q1.slerp(u, q2).toRotationMatrix();
         f.world_to_camera.translation() = (1 - u) * t1.translation() + u * t2.translation();
-        f.reset_matches();
-        std::vector<match::ProjectedPoint> pts;
-        for (const data::Keyframe* kf : {k1, k2}) {
-            for (std::size_t i = 0; i < kf->points().size(); ++i) {
-                const data::MapPoint* p = map_.point(kf->point(i));
-                if (p == nullptr)
-                    continue;
-                const auto px = pixel_in_image(ctx_, f.world_to_camera, p->position());
-                if (!px)
-                    continue;
-                const int level = kf->features().keypoints[i].octave;
-                pts.push_back({p->id(), *px, level, p->descriptor(),
-                               20.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
-            }
-        }
-        match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
-        if (optimize_and_prune(f) >= options_.min_inliers) {
+        if (localize_in_first_map(f, *k1, *k2, 20.0) >= options_.min_inliers) {
             r.backfilled.push_back({f.index, first, f.world_to_camera * t1.inverse()});
         }
     }
@@ -172,15 +174,19 @@ void Tracker::correct_while_initializing(Frame& frame) {
 
 void Tracker::retire_reference() {
     if (init_reference_) {
-        before_reference_.push_back(std::move(*init_reference_));
-        before_reference_.back().pyramid.reset();
+        hold(before_reference_, std::move(*init_reference_));
         init_reference_.reset();
     }
     for (Frame& f : init_frames_)
-        before_reference_.push_back(std::move(f));
+        hold(before_reference_, std::move(f));
     init_frames_.clear();
-    while (before_reference_.size() > kMaxHeldFrames)
-        before_reference_.pop_front();
+}
+
+void Tracker::hold(std::deque<Frame>& frames, Frame frame) {
+    frame.pyramid.reset();  // shallow: stale once the next frame is extracted
+    frames.push_back(std::move(frame));
+    if (frames.size() > kMaxHeldFrames)
+        frames.pop_front();
 }
 
 // The frames before the first keyframe's, seen while no map could be made yet (a helper turning on
@@ -197,23 +203,7 @@ void Tracker::backtrack(TrackResult& r, data::KeyframeId first, data::KeyframeId
         if (f.index + 1 != next_index)
             break;  // a frame is missing between (too few features): no pose to start from
         f.world_to_camera = pose;
-        f.reset_matches();
-        std::vector<match::ProjectedPoint> pts;
-        for (const data::Keyframe* kf : {k1, k2}) {
-            for (std::size_t i = 0; i < kf->points().size(); ++i) {
-                const data::MapPoint* p = map_.point(kf->point(i));
-                if (p == nullptr)
-                    continue;
-                const auto px = pixel_in_image(ctx_, f.world_to_camera, p->position());
-                if (!px)
-                    continue;
-                const int level = kf->features().keypoints[i].octave;
-                pts.push_back({p->id(), *px, level, p->descriptor(),
-                               30.0 * ctx_.level_scales[static_cast<std::size_t>(level)]});
-            }
-        }
-        match::match_by_projection(f.features, f.grid, pts, f.points, 0.8);
-        if (optimize_and_prune(f) < options_.min_inliers)
+        if (localize_in_first_map(f, *k1, *k2, 30.0) < options_.min_inliers)
             break;
         // A head turns a few degrees between frames: a jump further is a wrong pose.
         const Eigen::Isometry3d step = f.world_to_camera * pose.inverse();
