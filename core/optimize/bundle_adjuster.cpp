@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <optional>
 
+#include "core/optimize/eye_height_cost.hpp"
 #include "core/optimize/reprojection_cost.hpp"
 #include "core/optimize/se3_params.hpp"
 
@@ -44,6 +46,12 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     std::deque<ReprojectionCostFunction> costs;
     ceres::HuberLoss huber(std::sqrt(kChi2Mono));
     std::deque<ceres::ScaledLoss> shared_losses;
+    // The eye height, robust (a point taken for floor may lie on a box): beyond two sigmas a term
+    // pulls with a constant force, so a scale that jumped is still pulled back.
+    double height = ba.floor ? ba.floor->height : 0.0;
+    std::vector<std::unique_ptr<ceres::CostFunction>> height_costs;
+    ceres::HuberLoss height_huber(2.0);
+    std::deque<ceres::ScaledLoss> height_losses;
     ceres::Problem::Options problem_options;
     problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -57,6 +65,16 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
         if (o.share != 1.0)
             loss = &shared_losses.emplace_back(loss, o.share, ceres::DO_NOT_TAKE_OWNERSHIP);
         problem.AddResidualBlock(&cost, loss, poses[o.camera].data(), points[o.point].data());
+    }
+    if (ba.floor) {
+        for (const BaHeight& h : ba.floor->terms) {
+            auto* cost = new ceres::AutoDiffCostFunction<EyeHeightCost, 1, 6, 3, 1>(
+                new EyeHeightCost(ba.floor->up, ba.floor->sigma));
+            height_costs.emplace_back(cost);
+            ceres::LossFunction* loss =
+                &height_losses.emplace_back(&height_huber, h.share, ceres::DO_NOT_TAKE_OWNERSHIP);
+            problem.AddResidualBlock(cost, loss, poses[h.camera].data(), points[h.point].data(), &height);
+        }
     }
     for (std::size_t i = 0; i < ba.cameras.size(); ++i) {
         if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data()))
@@ -83,6 +101,8 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
     for (std::size_t i = 0; i < ba.cameras.size(); ++i)
         ba.cameras[i].world_to_camera = from_params(poses[i].data());
     ba.points = points;
+    if (ba.floor)
+        ba.floor->height = height;
     for (BaObservation& o : ba.observations) {
         const Eigen::Vector3d pc = ba.cameras[o.camera].world_to_camera * ba.points[o.point];
         o.outlier = pc.z() <= 0 || (cam.project(pc) - o.pixel).squaredNorm() * o.information > kChi2Mono;

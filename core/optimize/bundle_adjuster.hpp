@@ -3,6 +3,7 @@
 // chosen keyframes held fixed; observations left with a large error are reported as outliers.
 
 #include <atomic>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -27,10 +28,26 @@ struct BaObservation {
     double share = 1.0;
 };
 
+// A camera stands `height` above a floor point it sees beneath it (see eye_height_cost.hpp).
+struct BaHeight {
+    std::size_t camera = 0, point = 0;
+    double share = 1.0;  // of one term's cost: a camera's floor points share one camera's weight
+};
+
+// One height over the floor for every camera of the problem, solved with it: a walker's eye stays
+// at one height, so a map whose scale drifts pays for it.
+struct BaFloor {
+    Eigen::Vector3d up = Eigen::Vector3d::UnitY();  // the floor's normal, fixed
+    double height = 0;                              // start, and the solution
+    double sigma = 0.02;                            // of one camera's height, a share of it
+    std::vector<BaHeight> terms;
+};
+
 struct BaProblem {
     std::vector<BaCamera> cameras;
     std::vector<Eigen::Vector3d> points;
     std::vector<BaObservation> observations;
+    std::optional<BaFloor> floor;  // none: reprojections only
 };
 
 struct BaOptions {

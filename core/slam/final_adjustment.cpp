@@ -50,6 +50,29 @@ void keep_only_outliers(PreparedBundle& bundle) {
     observations.shrink_to_fit();
 }
 
+// Starts `to` from `from`'s solution: the same keyframes and points, prepared from the same map.
+void start_from(const PreparedBundle& from, PreparedBundle& to) {
+    if (to.cameras != from.cameras || to.points != from.points)
+        return;
+    for (std::size_t i = 0; i < from.cameras.size(); ++i)
+        to.problem.cameras[i].world_to_camera = from.problem.cameras[i].world_to_camera;
+    to.problem.points = from.problem.points;
+    if (to.problem.floor && from.problem.floor)
+        to.problem.floor->height = from.problem.floor->height;
+}
+
+// The global bundle with the eye height's terms when asked.
+std::optional<PreparedBundle> prepare(const SlamContext& context, const data::Map& map,
+                                      const FinalAdjustmentOptions& options, EyeHeightTerms* added) {
+    std::optional<PreparedBundle> bundle = prepare_global_bundle(context, map, options.segment);
+    if (bundle && options.eye_height_sigma > 0) {
+        EyeHeightOptions eye;
+        eye.sigma = options.eye_height_sigma;
+        *added = add_eye_height_terms(map, *bundle, options.segment, eye);
+    }
+    return bundle;
+}
+
 }  // namespace
 
 bool prefers_candidate(const FinalAdjustment& spreads, double default_margin) {
@@ -63,7 +86,7 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
     FinalAdjustment result;
     result.aligned_sigma = context.aligned_sigma;
     const optimize::BaOptions solve{.iterations = options.iterations};
-    std::optional<PreparedBundle> prepared = prepare_global_bundle(context, map, options.segment);
+    std::optional<PreparedBundle> prepared = prepare(context, map, options, &result.eye_height);
     if (!prepared || !solve_bundle(context, *prepared, solve))
         return result;
     PreparedBundle chosen = std::move(*prepared);
@@ -72,7 +95,10 @@ FinalAdjustment final_bundle_adjustment(const SlamContext& context, data::Map& m
         keep_only_outliers(chosen);
         SlamContext other_context = context;
         other_context.aligned_sigma = options.candidate_sigma;
-        std::optional<PreparedBundle> other = prepare_global_bundle(other_context, map, options.segment);
+        EyeHeightTerms other_terms;
+        std::optional<PreparedBundle> other = prepare(other_context, map, options, &other_terms);
+        if (other && options.eye_height_sigma > 0)
+            start_from(chosen, *other);
         if (other && solve_bundle(other_context, *other, solve)) {
             result.spread_default = spread_of_solution(map, chosen, options.segment);
             result.spread_candidate = spread_of_solution(map, *other, options.segment);

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "core/data/map.hpp"
+#include "core/slam/eye_height.hpp"
 #include "core/slam/slam_context.hpp"
 
 namespace blindnav::slam {
@@ -26,7 +27,8 @@ struct FinalAdjustment {
     // Floor height spread (share of the height) under each solution; nullopt where the floor could
     // not be measured, or where no choice was made. Then the map keeps context.aligned_sigma.
     std::optional<double> spread_default, spread_candidate;
-    double seconds = 0;  // wall time, both solves and the choice
+    double seconds = 0;         // wall time, both solves and the choice
+    EyeHeightTerms eye_height;  // what held the solution's scale to the floor (none when off)
 };
 
 struct FinalAdjustmentOptions {
@@ -48,6 +50,14 @@ struct FinalAdjustmentOptions {
     // The keyframes and points of this map segment only, its first keyframe fixed (a recording whose
     // parts never met adjusts each in its own coordinates); -1: the whole map.
     int segment = -1;
+    // Each keyframe held at one shared height over the floor beneath it, at this sigma (a share of
+    // the height; eye_height.hpp); 0: reprojections only.
+    // With it, the candidate solve starts from the default one's solution rather than from the
+    // map as it was. Why (2026-12-24): the default solve takes a jump of the scale out of the map
+    // (square seed 4 of the realistic preset: 3.95 -> 0.80 % off the truth), but the candidate's
+    // stiff aligned observations (sigma 0.05) held the map where it started, and the floor (whose
+    // measure does not see a jump of more than 25 %) chose the candidate: 3.93 %.
+    double eye_height_sigma = 0;
 };
 
 // Adjusts every keyframe and point (the first keyframe fixed), once with context.aligned_sigma and,

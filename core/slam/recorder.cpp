@@ -236,7 +236,8 @@ void Recorder::finish() {
                     final_bundle_adjustment(ctx_, map_,
                                             {.candidate_sigma = options_.final_candidate_aligned_sigma,
                                              .default_margin = options_.final_candidate_margin,
-                                             .segment = several ? segment : -1});
+                                             .segment = several ? segment : -1,
+                                             .eye_height_sigma = options_.final_eye_height_sigma});
                 seconds += done.seconds;
                 if (segment == segments_.largest || !several)
                     final_adjustment_ = done;

@@ -84,6 +84,9 @@ struct RecorderOptions {
     // they doubled the floor's drift (0.76 -> 1.65 %); today its floor is measured under the
     // default only, which it keeps (0.2405 m, unchanged).
     double final_candidate_margin = 1.5;
+    // The final adjustment holds each keyframe at one shared height over the floor beneath it, at
+    // this sigma (a share of the height; slam/eye_height.hpp says why); 0 = off.
+    double final_eye_height_sigma = 0.02;
     // When the recording ends, each tracked frame's pose is solved again against the final map
     // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
     bool refine_frame_poses = true;

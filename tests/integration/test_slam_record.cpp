@@ -320,7 +320,10 @@ TEST(SlamRecord, ThreadedMappingStaysWithinTheSameBars) {
 // map, on which the floor keeps the candidate by the margin rule (spread 0.77 % at 1, 0.87 % at
 // 0.05) though the default alone is nearer the truth (0.078 against 0.108 %, both under the 0.15 %
 // bar); on U seed 3 the choice takes 0.312 % to 0.064 % (spread 1.28 -> 0.75 %), on square seed 3
-// 0.352 % to 0.106 % (1.49 -> 0.79 %), so U is the case held here. The choice is judged on the
+// 0.352 % to 0.106 % (1.49 -> 0.79 %), so U is the case held here. With the eye height in both
+// solves (slam/eye_height.hpp, 2026-12-24) the default's floor is the more level (0.70 against
+// 0.74 %: the height terms level the more pliable solve more) and the margin rule keeps the
+// candidate: 0.065 % against 0.268 % with the default weight alone. The choice is judged on the
 // truth, which the recorder never sees: it must keep the solution that is also nearer the truth,
 // and leave the map as an adjustment at that weight alone would.
 TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
@@ -337,7 +340,7 @@ TEST(SlamRecord, TheFinalAdjustmentKeepsTheWeightUnderWhichTheFloorStaysLevel) {
               << 100 * without.ate_rmse / without.length_m << " % with the default weight only\n";
     ASSERT_TRUE(fa.spread_default && fa.spread_candidate) << "the floor was not measured";
     EXPECT_EQ(fa.aligned_sigma, candidate);
-    EXPECT_LT(*fa.spread_candidate, *fa.spread_default);
+    EXPECT_TRUE(slam::prefers_candidate(fa, slam::RecorderOptions{}.final_candidate_margin));
     EXPECT_LT(with.ate_rmse, 0.9 * without.ate_rmse);
     // Without a candidate nothing is compared, and the map keeps the default weight.
     EXPECT_EQ(plain->final_adjustment().aligned_sigma, 1.0);

@@ -15,6 +15,7 @@ blindnav_test(test_rolling_shutter unit SOURCES test_rolling_shutter.cpp LIBS bl
 # The reprojection cost is a Ceres cost function: its test evaluates it next to Ceres autodiff.
 find_package(Ceres REQUIRED)
 blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIBS blindnav_optimize Ceres::ceres)
+blindnav_test(test_eye_height unit SOURCES test_eye_height.cpp LIBS blindnav_slam blindnav_optimize Ceres::ceres)
 blindnav_test(test_bundle_weights unit SOURCES test_bundle_weights.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_aligned_error_model unit SOURCES test_aligned_error_model.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
 blindnav_test(test_frame_refinement unit SOURCES test_frame_refinement.cpp ../support/map_fixture.cpp LIBS blindnav_slam)

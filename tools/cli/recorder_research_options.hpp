@@ -15,6 +15,7 @@ struct RecorderResearchArgs {
     double shared_view_deg = slam::RecorderOptions{}.shared_view_deg;
     double final_candidate_sigma = slam::RecorderOptions{}.final_candidate_aligned_sigma;
     double final_candidate_margin = slam::RecorderOptions{}.final_candidate_margin;
+    double eye_height_sigma = slam::RecorderOptions{}.final_eye_height_sigma;
 
     // `options` with the knobs set.
     slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
@@ -24,6 +25,7 @@ struct RecorderResearchArgs {
         options.shared_view_deg = shared_view_deg;
         options.final_candidate_aligned_sigma = final_candidate_sigma;
         options.final_candidate_margin = final_candidate_margin;
+        options.final_eye_height_sigma = eye_height_sigma;
         return options;
     }
 };
@@ -54,6 +56,11 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
                     "this many times the default's (default 1.5; 1 = whichever is more level; see "
                     "slam::RecorderOptions::final_candidate_margin)")
         ->check(CLI::Range(1.0, 10.0));
+    cmd->add_option(
+           "--eye-height-sigma", a.eye_height_sigma,
+           "research: the final adjustment holds each keyframe at one height over the floor beneath "
+           "it, at this sigma (a share of the height; default 0.02; 0 = off; see slam/eye_height.hpp)")
+        ->check(CLI::Range(0.0, 1.0));
 }
 
 }  // namespace blindnav::cli
