@@ -38,3 +38,4 @@ blindnav_test(test_frame_slack unit SOURCES test_frame_slack.cpp LIBS blindnav_s
 blindnav_test(test_epipolar_candidates unit SOURCES test_epipolar_candidates.cpp LIBS blindnav_match)
 blindnav_test(test_recorded_route unit SOURCES test_recorded_route.cpp ../support/map_fixture.cpp
               LIBS blindnav_test_routes)
+blindnav_test(test_trial_walker unit SOURCES test_trial_walker.cpp LIBS blindnav_trial)

@@ -16,5 +16,6 @@ void add_navigate_command(CLI::App& app);
 void add_detect_command(CLI::App& app);
 void add_control_command(CLI::App& app);
 void add_scale_command(CLI::App& app);
+void add_trial_command(CLI::App& app);
 
 }  // namespace blindnav::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     blindnav::cli::add_navigate_command(app);
     blindnav::cli::add_detect_command(app);
     blindnav::cli::add_scale_command(app);
+    blindnav::cli::add_trial_command(app);
     blindnav::cli::add_control_command(app);
     try {
         app.parse(argc, argv);
