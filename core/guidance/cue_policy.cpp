@@ -1,5 +1,6 @@
 #include "core/guidance/cue_policy.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace blindnav::guidance {
@@ -147,11 +148,16 @@ bool CuePolicy::due(CueKind kind, double t) const {
 std::optional<Cue> CuePolicy::choose(double t, std::optional<Cue> c) {
     if (!c)
         return std::nullopt;
-    // A more urgent cue still playing is never cut off; this one is dropped, not queued.
-    if (t < playing_until_ && playing_priority_ < c->priority)
+    // A more urgent cue still playing is never cut off; this one is dropped, not queued. Nor is a
+    // turn cut off by another: "Bear left" and 0.1 s later "Turn right" (a corner said as the
+    // heading drifted) left a closed-loop walker acting on both; the second is said once the
+    // first has ended, if it still holds.
+    if (t < playing_until_ &&
+        (playing_priority_ < c->priority || (c->kind == CueKind::turn && playing_kind_ == CueKind::turn)))
         return std::nullopt;
     playing_until_ = t + options_.speech_seconds_per_char * static_cast<double>(c->text.size()) + 0.3;
     playing_priority_ = c->priority;
+    playing_kind_ = c->kind;
     last_time_[static_cast<int>(c->kind)] = t;
     last_ = c;
     return c;
@@ -162,6 +168,7 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     // Candidates in order of urgency; the first one that is due wins this frame.
     std::optional<Cue> pick;
     std::optional<double> turn_ahead_picked;  // the turn whose "In N metres" cue is this frame's pick
+    std::optional<double> corner_picked;      // the announced corner whose turn is this frame's pick
     auto offer = [&](std::optional<Cue> c) {
         if (!pick && c)
             pick = std::move(c);
@@ -218,7 +225,17 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
         }
         if (!g.off_route && off_route_)
             offer(make(CueKind::back_on_route, t, "Back on route", "on_route", "short"));
-        if (g.arrived && !arrived_)
+        // The pace along the route over the last second says when to say "arrived".
+        progress_.emplace_back(t, g.route_s);
+        while (progress_.size() > 2 && t - progress_.front().first > 1.0)
+            progress_.pop_front();
+        const double span = progress_.back().first - progress_.front().first;
+        const double pace =
+            span > 0.5 ? std::clamp((progress_.back().second - progress_.front().second) / span, 0.0, 2.0)
+                       : 0.0;
+        const bool arriving =
+            g.arrived || (g.last_part && g.turn_ahead == std::nullopt && g.route_left < pace * options_.arrive_lead_s);
+        if (arriving && !arrived_)
             offer(make(CueKind::arrived, t, "You have arrived", "arrived", "triple"));
         // A turn is said once it has held a few frames and differs from the last one said.
         if (g.next_step == pending_step_) {
@@ -227,11 +244,44 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             pending_step_ = g.next_step;
             pending_frames_ = 1;
         }
-        if (!g.off_route && pending_frames_ >= options_.turn_confirm_frames && pending_step_ != said_step_ &&
-            (pending_step_ == NextStep::straight || due(CueKind::turn, t))) {
+        // Before a corner that was announced, a turn of the heading its way is the corner itself.
+        const bool right = pending_step_ == NextStep::right || pending_step_ == NextStep::slight_right;
+        const bool left = pending_step_ == NextStep::left || pending_step_ == NextStep::slight_left;
+        // So is one just past it (the user turns there, and a moment later).
+        const bool before_corner =
+            g.turn_ahead && g.turn_ahead->s == announced_turn_s_ &&
+            g.turn_ahead->distance_m < options_.corner_hold_m &&
+            ((right && g.turn_ahead->angle_deg > 0) || (left && g.turn_ahead->angle_deg < 0));
+        const bool past_corner =
+            announced_turn_s_ >= 0 && g.route_s >= announced_turn_s_ &&
+            g.route_s < announced_turn_s_ + options_.corner_pass_m &&
+            ((right && announced_turn_angle_ > 0) || (left && announced_turn_angle_ < 0));
+        const bool at_announced_corner = before_corner || past_corner;
+        if (!g.off_route && !at_announced_corner && pending_frames_ >= options_.turn_confirm_frames &&
+            pending_step_ != said_step_ && (pending_step_ == NextStep::straight || due(CueKind::turn, t))) {
             if (pending_step_ == NextStep::straight) {
                 said_step_ = NextStep::straight;  // silence is "keep going"
             } else if (auto c = turn_cue(pending_step_, g.heading_error_deg, options_.directions, t)) {
+                offer(c);
+            }
+        }
+        // The announced corner itself, once, as the user comes to it: timed by the user's pace, so
+        // that the turn, said and acted on, is made at the corner rather than metres past it.
+        if (!g.off_route && g.turn_ahead && g.turn_ahead->s == announced_turn_s_ &&
+            g.turn_ahead->s != corner_said_s_) {
+            const double a = g.turn_ahead->angle_deg;
+            const NextStep step = std::abs(a) >= 150 ? NextStep::turn_around
+                                  : std::abs(a) < 45
+                                      ? (a > 0 ? NextStep::slight_right : NextStep::slight_left)
+                                      : (a > 0 ? NextStep::right : NextStep::left);
+            std::optional<Cue> c = turn_cue(step, a, options_.directions, t);
+            // Its lead: the time to say it, then corner_lead_s to hear, react and be halfway round.
+            const double lead = c ? options_.speech_seconds_per_char * static_cast<double>(c->text.size()) +
+                                        options_.corner_lead_s
+                                  : 0;
+            if (c && g.turn_ahead->distance_m < std::max(options_.corner_now_min_m, pace * lead)) {
+                if (!pick)
+                    corner_picked = g.turn_ahead->s;
                 offer(c);
             }
         }
@@ -273,8 +323,12 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             off_route_ = false;
         if (played->kind == CueKind::arrived)
             arrived_ = true;
-        if (turn_ahead_picked) {
+        if (corner_picked) {
+            corner_said_s_ = *corner_picked;
+            said_step_ = pending_step_;
+        } else if (turn_ahead_picked) {
             announced_turn_s_ = *turn_ahead_picked;
+            announced_turn_angle_ = g.turn_ahead ? g.turn_ahead->angle_deg : 0;
             last_time_[static_cast<int>(CueKind::turn)] = -1e9;  // the turn itself may follow soon
         } else if (played->kind == CueKind::turn) {
             said_step_ = pending_step_;

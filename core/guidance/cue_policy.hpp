@@ -4,8 +4,10 @@
 // queued); a kind is not repeated faster than its interval; a cue never cuts off a more urgent one that is
 // still playing; "repeat last" is always available.
 
+#include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -58,6 +60,21 @@ struct CuePolicyOptions {
     // Another obstacle (this far from the last one warned of) is said at once, not after the
     // repeat interval; so is the same one when it has come to half the distance it was said at.
     double other_obstacle_m = 1.0;
+    // Near a corner announced ahead (nearer than this, metres, along the route) the turn cues of
+    // the heading are held while they point the corner's way: the user turns at the corner as
+    // announced. Said anyway, "Bear right" at 1 m before it was heard on top of the announced turn,
+    // and walkers in closed-loop trials turned twice (trial/closed_loop.hpp, 2026-12-24).
+    double corner_hold_m = 2.0;
+    double corner_pass_m = 1.0;  // and this far past it
+    // The announced corner's turn is said before the user reaches it, at their pace along the
+    // route, by the time it takes to say it and this long more (to hear it, react, about a second,
+    // and be halfway round), and at corner_now_min_m at the latest.
+    double corner_lead_s = 1.5;
+    double corner_now_min_m = 0.5;
+    // "You have arrived" is said this long before the end at the user's pace along the route (and
+    // at GuideOptions::arrive_m at the latest): the time to say it and to stop. Said at 0.75 m,
+    // walkers stopped 1.1-1.4 m past the end in closed-loop trials.
+    double arrive_lead_s = 2.0;
 };
 
 class CuePolicy {
@@ -77,6 +94,7 @@ class CuePolicy {
     std::optional<Cue> last_;
     double playing_until_ = -1;
     int playing_priority_ = 99;
+    CueKind playing_kind_ = CueKind::progress;
     double last_time_[9] = {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9};
     PoseQuality last_quality_ = PoseQuality::trusted;
     bool ever_trusted_ = false, announced_lost_ = false, off_route_ = false, arrived_ = false;
@@ -84,8 +102,11 @@ class CuePolicy {
     NextStep pending_step_ = NextStep::unknown, said_step_ = NextStep::straight;
     int pending_frames_ = 0;
     double next_progress_s_ = -1;
-    double announced_turn_s_ = -1;           // the turn announced ahead (its place along the route)
-    std::optional<ObstacleWarning> warned_;  // the obstacle last warned of
+    double announced_turn_s_ = -1;                    // the turn announced ahead (its place along the route)
+    double announced_turn_angle_ = 0;                 // and its angle (> 0 right)
+    double corner_said_s_ = -1;                       // the corner whose turn was said at it
+    std::optional<ObstacleWarning> warned_;           // the obstacle last warned of
+    std::deque<std::pair<double, double>> progress_;  // (t, route_s) of the last second, trusted frames
 };
 
 }  // namespace blindnav::guidance

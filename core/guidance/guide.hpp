@@ -58,6 +58,8 @@ struct Guidance {
     // left a stretch unmapped: session::RoutePlan): guidance is paused (valid is false) until the
     // next part is found.
     bool at_gap = false;
+    // The route ends where this part ends (false on a part before a gap: its end is not "arrived").
+    bool last_part = true;
 };
 
 class Guide {

@@ -145,6 +145,7 @@ NavigationStep NavigationSession::step(const cv::Mat& grey, double t,
             cue_quality = guidance::PoseQuality::lost;  // no pose guidance can use: said as lost
     } else {
         s.guidance = guides_[leg_].update(s.camera_to_world, s.quality);
+        s.guidance.last_part = leg_ + 1 == guides_.size();
     }
     if (s.guidance.arrived && leg_ + 1 < guides_.size())
         at_gap_ = true;  // the end of a part, not of the route

@@ -10,6 +10,8 @@ namespace blindnav::trial {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// A turn said this soon after the walker turned where it was announced is taken as that turn.
+constexpr double kSameTurnS = 4.0;
 
 double wrap(double a) {
     return std::remainder(a, 2 * std::numbers::pi);
@@ -78,16 +80,34 @@ double BlindWalker::turn_taken(double said_deg, bool slight) {
     return deg * (1 + uniform(rng_, -traits_.turn_error, traits_.turn_error)) * kDeg;
 }
 
+void BlindWalker::turn_by(const Instruction& in) {
+    target_heading_ = heading_ + turn_taken(in.angle_deg, in.slight);
+    aside_rad_ = 0;  // a new direction replaces going aside
+}
+
 void BlindWalker::act(const Instruction& in, double t) {
     if (state_ == WalkerState::arrived || state_ == WalkerState::gave_up)
         return;
     using Action = Instruction::Action;
     switch (in.action) {
-        case Action::turn:
-            target_heading_ = heading_ + turn_taken(in.angle_deg, in.slight);
-            aside_rad_ = 0;  // a new direction replaces going aside
-            ahead_.reset();  // the turn said ahead is this one
+        case Action::turn: {
+            // "In 4 metres, turn right" ... "Turn right": one turn. Made early when still pending,
+            // not again when just made.
+            const int side = in.angle_deg > 0 ? 1 : -1;
+            if (ahead_ && (ahead_->second.angle_deg > 0 ? 1 : -1) == side) {
+                turn_by(ahead_->second);  // the announced angle, as the walker understood it
+                ahead_.reset();
+                ahead_side_done_ = side;
+                ahead_done_at_ = t;
+                break;
+            }
+            if (side == ahead_side_done_ && t - ahead_done_at_ < kSameTurnS) {
+                ahead_side_done_ = 0;
+                break;
+            }
+            turn_by(in);
             break;
+        }
         case Action::turn_ahead: {
             const double error = 1 + uniform(rng_, -traits_.ahead_error, traits_.ahead_error);
             Instruction now = in;
@@ -147,7 +167,9 @@ void BlindWalker::advance_to(double t) {
             pending_.pop_front();
         }
         if (ahead_ && walked_m_ >= ahead_->first) {
-            act(ahead_->second, now);
+            turn_by(ahead_->second);
+            ahead_side_done_ = ahead_->second.angle_deg > 0 ? 1 : -1;
+            ahead_done_at_ = now;
             ahead_.reset();
         }
         if (state_ == WalkerState::stopped && searching_rad_s_ != 0) {

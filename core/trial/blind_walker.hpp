@@ -71,6 +71,7 @@ class BlindWalker {
 
   private:
     void act(const Instruction& in, double t);
+    void turn_by(const Instruction& turn);
     double turn_taken(double said_deg, bool slight);
 
     WalkerTraits traits_;
@@ -82,6 +83,10 @@ class BlindWalker {
     double searching_rad_s_ = 0;  // turning on the spot while lost (0: standing still)
     // A turn said ahead: made once this far has been walked (walked_m_), unless said again first.
     std::optional<std::pair<double, Instruction>> ahead_;
+    // The last turn made where "In N metres" said (its side and when): the turn said at the corner
+    // soon after is that one, not another.
+    int ahead_side_done_ = 0;
+    double ahead_done_at_ = -1e9;
     double eye_height_ = 1.6;
     WalkerState state_ = WalkerState::waiting;
     double t_ = 0, stopped_at_ = 0, resume_at_ = -1;

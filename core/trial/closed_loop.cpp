@@ -23,10 +23,22 @@ double wrap_deg(double a) {
     return std::remainder(a, 360.0);
 }
 
-// How far a cue's direction is from the way to the route, degrees; nothing for cues that give none.
-std::optional<double> pointing_error(const Instruction& in, const sim::FrameLabel& truth) {
-    if (in.action == Instruction::Action::turn)
-        return std::abs(wrap_deg(in.angle_deg - truth.angle_to_route_deg));
+// How far a cue's direction is from where the route goes, degrees; nothing for cues that give none.
+// A turn is judged against the way to the route 1.5 m ahead and against the route's own direction
+// over the next `kTurnReachM` metres (a corner's turn is said just before the corner, when the route
+// 1.5 m ahead is still straight on): it points away only when it is far from all of them.
+constexpr double kTurnReachM = 3.0;
+std::optional<double> pointing_error(const Instruction& in, const sim::FrameLabel& truth,
+                                     const geometry::Polyline2d& route, const Eigen::Vector2d& heading) {
+    if (in.action == Instruction::Action::turn) {
+        double best = std::abs(wrap_deg(in.angle_deg - truth.angle_to_route_deg));
+        for (double d = 0; d <= kTurnReachM; d += 0.25) {
+            const double along =
+                geometry::signed_angle_right(heading, route.direction_at(truth.route_s + d)) * 180 / M_PI;
+            best = std::min(best, std::abs(wrap_deg(in.angle_deg - along)));
+        }
+        return best;
+    }
     if (in.action == Instruction::Action::go_side) {
         // The route lies to the left of a walker right of it.
         const double to_route = truth.signed_lateral_m > 0 ? -90.0 : 90.0;
@@ -83,7 +95,7 @@ TrialResult run_trial(sim::Simulation& simulation, session::NavigationSession& s
         if (step.cue) {
             const Instruction in = understand(*step.cue);
             TrialCue c{t, guidance::to_string(step.cue->kind), step.cue->text, walker.position(), false, 0};
-            if (const auto error = pointing_error(in, truth)) {
+            if (const auto error = pointing_error(in, truth, route, walker.heading())) {
                 c.pointed_error_deg = *error;
                 c.wrong = *error > 45;
                 r.wrong_cues += c.wrong;

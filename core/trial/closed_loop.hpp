@@ -32,8 +32,9 @@ struct TrialCue {
     double t = 0;  // when it was said
     std::string kind, text;
     Eigen::Vector2d where = Eigen::Vector2d::Zero();  // the walker's true ground position then
-    // A turn or side cue that pointed more than 45 degrees away from the way back to the route
-    // (the route 1.5 m ahead of the walker's nearest point on it), judged against the truth.
+    // A turn or side cue that pointed more than 45 degrees away from the route, judged against the
+    // truth when it was said: a side cue against the side the route lies on; a turn against the
+    // way to the route 1.5 m ahead and the route's direction over the next 3 m (closed_loop.cpp).
     bool wrong = false;
     double pointed_error_deg = 0;
 };

@@ -54,3 +54,5 @@ blindnav_test(test_rolling_shutter_route integration SOURCES test_rolling_shutte
               LIBS blindnav_test_routes blindnav_slam blindnav_sim blindnav_eval blindnav_mapfile)
 blindnav_test(test_walk_start integration SOURCES test_walk_start.cpp
               LIBS blindnav_test_routes blindnav_session blindnav_slam blindnav_sim blindnav_eval opencv_imgproc)
+blindnav_test(test_closed_loop integration ROUTE_MAPS SOURCES test_closed_loop.cpp
+              LIBS blindnav_test_routes blindnav_trial blindnav_session blindnav_sim blindnav_mapfile)
