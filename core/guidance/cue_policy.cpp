@@ -233,8 +233,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
         const double pace =
             span > 0.5 ? std::clamp((progress_.back().second - progress_.front().second) / span, 0.0, 2.0)
                        : 0.0;
-        const bool arriving =
-            g.arrived || (g.last_part && g.turn_ahead == std::nullopt && g.route_left < pace * options_.arrive_lead_s);
+        const bool arriving = g.arrived || (g.last_part && g.turn_ahead == std::nullopt &&
+                                            g.route_left < pace * options_.arrive_lead_s);
         if (arriving && !arrived_)
             offer(make(CueKind::arrived, t, "You have arrived", "arrived", "triple"));
         // A turn is said once it has held a few frames and differs from the last one said.
