@@ -5,19 +5,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/eval/trajectory_error.hpp"
 #include "core/geometry/ground_plane.hpp"
 #include "core/trial/footprints.hpp"
 
 namespace blindnav::trial {
 namespace {
-
-double quantile(std::vector<double> v, double q) {
-    if (v.empty())
-        return 0;
-    const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-    return v[k];
-}
 
 double wrap_deg(double a) {
     return std::remainder(a, 360.0);
@@ -121,8 +114,8 @@ TrialResult run_trial(sim::Simulation& simulation, session::NavigationSession& s
     r.path_m = walker.walked_m();
     r.end_distance_m = (walker.position() - route.point_at(route.length())).norm();
     r.reached = r.arrived_said && r.end_distance_m <= o.arrive_radius_m;
-    r.lateral_median_m = quantile(laterals, 0.5);
-    r.lateral_p95_m = quantile(laterals, 0.95);
+    r.lateral_median_m = eval::percentile(laterals, 0.5);  // a frame per walk at least
+    r.lateral_p95_m = eval::percentile(laterals, 0.95);
     r.lateral_max_m = laterals.empty() ? 0 : *std::max_element(laterals.begin(), laterals.end());
     return r;
 }

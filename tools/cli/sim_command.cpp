@@ -19,6 +19,7 @@
 #include "tools/cli/commands.hpp"
 #include "tools/cli/photo_paths.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/scene_choice.hpp"
 
 namespace blindnav::cli {
 namespace {
@@ -33,16 +34,7 @@ struct SimArgs {
 void run(const SimArgs& a) {
     if (a.out.empty())
         throw Error("--out is required");
-    sim::SceneSpec spec;
-    if (!a.scene.empty()) {
-        spec = sim::load_scene_spec(a.scene);
-    } else {
-        spec.name = a.route + (a.outdoor ? "-outdoor" : "");
-        spec.route = sim::named_route(a.route);
-        spec.outdoor = a.outdoor;
-        spec.ceiling = !a.outdoor;
-        spec.seed = a.seed;
-    }
+    sim::SceneSpec spec = chosen_scene(a.scene, a.route, a.outdoor, a.seed);
     if (a.seed_given)
         spec.seed = a.seed;  // a scene file's own seed unless --seed is given
     const sim::SimPreset preset = sim::sim_preset(a.preset);

@@ -18,14 +18,13 @@
 #include "core/session/recording.hpp"
 #include "core/session/route_session.hpp"
 #include "core/sim/preset.hpp"
-#include "core/sim/route.hpp"
-#include "core/sim/scene_spec.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/recorder.hpp"
 #include "core/trial/closed_loop.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/cli/photo_paths.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/scene_choice.hpp"
 
 namespace blindnav::cli {
 namespace {
@@ -36,20 +35,6 @@ struct TrialArgs {
     int walkers = 1;
     bool outdoor = false, no_guidance = false, no_photos = false;
 };
-
-sim::SceneSpec scene_of(const TrialArgs& a) {
-    sim::SceneSpec spec;
-    if (!a.scene.empty()) {
-        spec = sim::load_scene_spec(a.scene);
-    } else {
-        spec.name = a.route + (a.outdoor ? "-outdoor" : "");
-        spec.route = sim::named_route(a.route);
-        spec.outdoor = a.outdoor;
-        spec.ceiling = !a.outdoor;
-    }
-    spec.seed = a.seed;
-    return spec;
-}
 
 // The route's map: recorded now from the scene's record pass, as `blindnav record` would, unless
 // one is given.
@@ -125,7 +110,8 @@ void run(const TrialArgs& a) {
         throw Error("--directions must be words, clock or degrees");
     if (!a.out.empty())
         std::filesystem::create_directories(a.out);
-    const sim::SceneSpec spec = scene_of(a);
+    sim::SceneSpec spec = chosen_scene(a.scene, a.route, a.outdoor, a.seed);
+    spec.seed = a.seed;  // a scene file's seed too: walker k has seed N + k
     const std::string photos = find_photos(a.textures, a.no_photos);
     sim::Simulation simulation(spec, sim::SimCamera{}, sim::load_photos(photos));
     const std::string map_path =
