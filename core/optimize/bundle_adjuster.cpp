@@ -75,6 +75,12 @@ bool bundle_adjust(const camera::PinholeCamera& cam, BaProblem& ba, const BaOpti
                 &height_losses.emplace_back(&height_huber, h.share, ceres::DO_NOT_TAKE_OWNERSHIP);
             problem.AddResidualBlock(cost, loss, poses[h.camera].data(), points[h.point].data(), &height);
         }
+        if (ba.floor->prior_sigma > 0 && !ba.floor->terms.empty()) {
+            auto* cost = new ceres::AutoDiffCostFunction<HeightPriorCost, 1, 1>(
+                new HeightPriorCost(ba.floor->height, ba.floor->prior_sigma));
+            height_costs.emplace_back(cost);
+            problem.AddResidualBlock(cost, nullptr, &height);
+        }
     }
     for (std::size_t i = 0; i < ba.cameras.size(); ++i) {
         if (ba.cameras[i].fixed && problem.HasParameterBlock(poses[i].data()))

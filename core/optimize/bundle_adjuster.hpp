@@ -40,6 +40,10 @@ struct BaFloor {
     Eigen::Vector3d up = Eigen::Vector3d::UnitY();  // the floor's normal, fixed
     double height = 0;                              // start, and the solution
     double sigma = 0.02;                            // of one camera's height, a share of it
+    // > 0: the shared height is held near its start at this sigma (a share of it), as one more
+    // term. A local adjustment's window is held at the height the route had before it, so a
+    // scale that jumps within the window pays for it even where no fixed keyframe has a floor.
+    double prior_sigma = 0;
     std::vector<BaHeight> terms;
 };
 

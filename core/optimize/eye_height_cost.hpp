@@ -35,4 +35,18 @@ struct EyeHeightCost {
     double inverse_sigma;
 };
 
+// The shared height against the height it is expected at: (height / expected - 1) / sigma.
+struct HeightPriorCost {
+    HeightPriorCost(double expected, double sigma) : expected(expected), inverse_sigma(1.0 / sigma) {}
+
+    template <typename T>
+    bool operator()(const T* height, T* residual) const {
+        residual[0] = T(inverse_sigma) * (height[0] / T(expected) - T(1));
+        return true;
+    }
+
+    double expected;
+    double inverse_sigma;
+};
+
 }  // namespace blindnav::optimize

@@ -16,12 +16,29 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-struct Beneath {
-    double depth;
-    std::size_t point;  // in the bundle
-};
+// When a point was first mapped: the earliest keyframe that sees it.
+double first_mapped(const data::Map& map, const data::MapPoint& point) {
+    double t = 1e300;
+    for (const auto& [id, feature] : point.observations()) {
+        if (const data::Keyframe* kf = map.keyframe(id))
+            t = std::min(t, kf->stamp().seconds());
+    }
+    return t;
+}
 
-// The densest band of depths, `width` wide: the floor's points among those beneath a keyframe.
+}  // namespace
+
+std::optional<double> depth_beneath(const Eigen::Vector3d& centre, const Eigen::Vector3d& point,
+                                    const Eigen::Vector3d& up, double expected, const EyeHeightOptions& o) {
+    const Eigen::Vector3d d = centre - point;
+    const double depth = d.dot(up);
+    if (depth < o.min_share * expected || depth > o.max_share * expected)
+        return std::nullopt;
+    if ((d - depth * up).squaredNorm() > o.radius * o.radius * expected * expected)
+        return std::nullopt;
+    return depth;
+}
+
 std::vector<Beneath> densest_band(std::vector<Beneath> beneath, double width) {
     std::sort(beneath.begin(), beneath.end(),
               [](const Beneath& a, const Beneath& b) { return a.depth < b.depth; });
@@ -38,18 +55,6 @@ std::vector<Beneath> densest_band(std::vector<Beneath> beneath, double width) {
     return {first, first + static_cast<long>(best_count)};
 }
 
-// When a point was first mapped: the earliest keyframe that sees it.
-double first_mapped(const data::Map& map, const data::MapPoint& point) {
-    double t = 1e300;
-    for (const auto& [id, feature] : point.observations()) {
-        if (const data::Keyframe* kf = map.keyframe(id))
-            t = std::min(t, kf->stamp().seconds());
-    }
-    return t;
-}
-
-}  // namespace
-
 EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle, int segment,
                                     const EyeHeightOptions& o) {
     guidance::FloorFitOptions floor_options;
@@ -57,8 +62,18 @@ EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle
     const auto floor = guidance::fit_floor(map, nullptr, floor_options);
     if (!floor || !(floor->camera_height_units > 0))
         return {};
-    const Eigen::Vector3d up = floor->plane.normal;
-    const double start = floor->camera_height_units;
+    const auto order = segment < 0 ? map.keyframes_in_order() : map.keyframes_in_order(segment);
+    return add_eye_height_terms(map, bundle, order,
+                                {.up = floor->plane.normal, .height = floor->camera_height_units}, o);
+}
+
+EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle,
+                                    const std::vector<data::KeyframeId>& order, const EyeHeightFloor& floor,
+                                    const EyeHeightOptions& o) {
+    if (!(floor.height > 0))
+        return {};
+    const Eigen::Vector3d up = floor.up;
+    const double start = floor.height;
 
     std::unordered_map<data::KeyframeId, std::size_t> camera_index;
     for (std::size_t i = 0; i < bundle.cameras.size(); ++i)
@@ -76,7 +91,6 @@ EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle
     optimize::BaFloor terms{.up = up, .height = start, .sigma = o.sigma, .terms = {}};
     EyeHeightTerms added{.height = start};
     std::deque<double> recent;  // the heights of the last keyframes with a floor
-    const auto order = segment < 0 ? map.keyframes_in_order() : map.keyframes_in_order(segment);
     for (data::KeyframeId id : order) {
         const auto camera = camera_index.find(id);
         const data::Keyframe* kf = map.keyframe(id);
@@ -89,12 +103,8 @@ EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle
         auto it =
             std::lower_bound(by_time.begin(), by_time.end(), std::pair{t - o.time_window, std::size_t{0}});
         for (; it != by_time.end() && it->first <= t + o.time_window; ++it) {
-            const Eigen::Vector3d d = centre - bundle.problem.points[it->second];
-            const double depth = d.dot(up);
-            if (depth < o.min_share * expected || depth > o.max_share * expected)
-                continue;
-            if ((d - depth * up).squaredNorm() <= o.radius * o.radius * expected * expected)
-                beneath.push_back({depth, it->second});
+            if (const auto depth = depth_beneath(centre, bundle.problem.points[it->second], up, expected, o))
+                beneath.push_back({*depth, it->second});
         }
         const std::vector<Beneath> band = densest_band(std::move(beneath), o.band * expected);
         if (band.size() < static_cast<std::size_t>(o.min_points))

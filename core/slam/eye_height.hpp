@@ -12,6 +12,11 @@
 // the map points beneath it, in the densest band of heights near the height of the keyframes
 // before it (followed along the route, so a drifted scale still finds its floor).
 
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "core/data/map.hpp"
 #include "core/slam/map_maintenance.hpp"
 
@@ -44,10 +49,38 @@ struct EyeHeightTerms {
     double height = 0;  // the start of the shared height, map units
 };
 
+// The floor the terms are measured against: its "up" (unit) and the height the keyframes are
+// expected at, map units (where the first keyframe's floor is looked for).
+struct EyeHeightFloor {
+    Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+    double height = 0;
+};
+
+// A floor point candidate beneath a keyframe: how far below its centre along "up", and the
+// caller's index of it.
+struct Beneath {
+    double depth;
+    std::size_t point;
+};
+// How far `point` lies below `centre` along `up`, if it is where the floor beneath a keyframe is
+// looked for (EyeHeightOptions: min_share-max_share of `expected` below, within `radius` across).
+std::optional<double> depth_beneath(const Eigen::Vector3d& centre, const Eigen::Vector3d& point,
+                                    const Eigen::Vector3d& up, double expected,
+                                    const EyeHeightOptions& options);
+// The densest band of depths, `width` wide: the floor's points among those beneath a keyframe.
+std::vector<Beneath> densest_band(std::vector<Beneath> beneath, double width);
+
 // Adds to `bundle` (prepared over the keyframes of `segment`, or the whole map at -1) the eye-height
 // terms of every keyframe with a floor beneath it; nothing when the map has no floor (then the
 // adjustment is by reprojection alone).
 EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle, int segment,
+                                    const EyeHeightOptions& options = {});
+
+// The same against a floor known already, for the bundle's keyframes in `order` (recording order;
+// those not in the bundle are passed over), fixed ones included: a local adjustment's fixed
+// keyframes hold the shared height where the route had it.
+EyeHeightTerms add_eye_height_terms(const data::Map& map, PreparedBundle& bundle,
+                                    const std::vector<data::KeyframeId>& order, const EyeHeightFloor& floor,
                                     const EyeHeightOptions& options = {});
 
 }  // namespace blindnav::slam

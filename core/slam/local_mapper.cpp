@@ -39,8 +39,9 @@ constexpr int kLocalMinIterations = 2;
 
 }  // namespace
 
-LocalMapper::LocalMapper(const SlamContext& context, data::Map& map, bool align_observations)
-    : ctx_(context), map_(map), align_(align_observations), aligner_(context) {}
+LocalMapper::LocalMapper(const SlamContext& context, data::Map& map, bool align_observations,
+                         const LocalEyeHeightOptions& eye_height)
+    : ctx_(context), map_(map), align_(align_observations), aligner_(context), eye_height_(eye_height) {}
 
 void LocalMapper::process(data::KeyframeId id) {
     interrupt_.store(false);
@@ -82,6 +83,9 @@ void LocalMapper::process(data::KeyframeId id) {
         ++stats_.bundles_skipped;
     } else {
         PreparedBundle bundle = prepare_local_bundle(id);
+        const int segment = kf->segment();
+        const bool held = eye_height_.add_terms(map_, bundle, segment);
+        stats_.bundles_held_to_height += held;
         lock.unlock();
         adjusting_.store(true);
         const auto solve_start = clock::now();
@@ -92,8 +96,11 @@ void LocalMapper::process(data::KeyframeId id) {
         unlocked_ms = ms(solve_start, clock::now());  // with the wait for tracking to let go
         if (interrupt_.load())
             ++stats_.bundles_interrupted;
-        if (solved)
+        if (solved) {
             apply_bundle(ctx_, map_, bundle);
+            if (held)
+                eye_height_.solved(segment, bundle);
+        }
     }
     release_provisional_points();
     const auto t3 = clock::now();
@@ -255,7 +262,8 @@ PreparedBundle LocalMapper::prepare_local_bundle(data::KeyframeId current) {
         active.insert(nid);
     // The segment's first keyframe holds its coordinates (each segment has its own).
     const auto order = map_.keyframes_in_order(kf->segment());
-    return prepare_bundle(ctx_, map_, active, order.front());
+    return prepare_bundle(ctx_, map_, active, order.front(),
+                          eye_height_.floor_beneath(map_, active, kf->segment()));
 }
 
 void LocalMapper::cull_keyframes(data::KeyframeId current) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/data/map.hpp"
+#include "core/slam/local_eye_height.hpp"
 #include "core/slam/map_maintenance.hpp"
 #include "core/slam/observation_aligner.hpp"
 #include "core/slam/slam_context.hpp"
@@ -19,8 +20,9 @@ struct LocalMapperStats {
     int points_created = 0;
     int points_culled = 0;
     int keyframes_culled = 0;
-    int bundles_skipped = 0;      // a keyframe was already waiting
-    int bundles_interrupted = 0;  // cut short because the tracker wanted a keyframe
+    int bundles_skipped = 0;         // a keyframe was already waiting
+    int bundles_interrupted = 0;     // cut short because the tracker wanted a keyframe
+    int bundles_held_to_height = 0;  // with eye-height terms (LocalEyeHeight)
     double triangulate_ms = 0, fuse_ms = 0, bundle_ms = 0, cull_ms = 0;  // totals
 };
 
@@ -28,7 +30,9 @@ class LocalMapper {
   public:
     // With `align_observations`, keyframe observations are aligned to earlier views before each
     // local adjustment (keyframes must carry their pyramids; see ObservationAligner).
-    LocalMapper(const SlamContext& context, data::Map& map, bool align_observations = false);
+    // With `eye_height` on, local adjustments hold the keyframes at the route's eye height.
+    LocalMapper(const SlamContext& context, data::Map& map, bool align_observations = false,
+                const LocalEyeHeightOptions& eye_height = {.sigma = 0});
 
     // Processes one keyframe (takes the map lock while it works, but not during the local bundle
     // adjustment's solve, so that tracking goes on beside it).
@@ -44,6 +48,7 @@ class LocalMapper {
     // about what tracking waits for when mapping takes the next one.
     double last_locked_ms() const { return last_locked_ms_.load(); }
     const LocalMapperStats& stats() const { return stats_; }
+    const LocalEyeHeightStats& eye_height_stats() const { return eye_height_.stats(); }
     // Drops the views kept for alignment (the recording is over). The caller holds the map lock.
     void release_views() { aligner_.release_all(map_); }
 
@@ -59,6 +64,7 @@ class LocalMapper {
     data::Map& map_;
     bool align_;
     ObservationAligner aligner_;
+    LocalEyeHeight eye_height_;
     std::deque<data::PointId> recent_points_;
     std::vector<data::PointId> provisional_;  // triangulated for the keyframe being mapped
     LocalMapperStats stats_;

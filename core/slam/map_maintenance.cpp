@@ -18,7 +18,8 @@ double alike_views(const std::vector<Eigen::Vector3d>& directions, std::size_t i
 }  // namespace
 
 PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
-                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge) {
+                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge,
+                              const std::vector<data::PointId>& extra_points) {
     PreparedBundle out;
     optimize::BaProblem& ba = out.problem;
     std::map<data::KeyframeId, std::size_t> cam_index;
@@ -48,6 +49,14 @@ PreparedBundle prepare_bundle(const SlamContext& ctx, const data::Map& map,
             ba.points.push_back(mp->position());
             out.points.push_back(p);
         }
+    }
+    for (data::PointId p : extra_points) {
+        const data::MapPoint* mp = map.point(p);
+        if (mp == nullptr || point_index.count(p))
+            continue;
+        point_index[p] = ba.points.size();
+        ba.points.push_back(mp->position());
+        out.points.push_back(p);
     }
     // Reserved exactly: growth by doubling would leave up to half of the largest array here (a
     // global adjustment's, some 150,000 observations) unused while the solve runs.

@@ -21,8 +21,11 @@ struct PreparedBundle {
     std::vector<data::KeyframeId> cameras;
     std::vector<data::PointId> points;
 };
+// `extra_points` join the points the active keyframes see, with their observations (the keyframes
+// that see them held fixed unless active): the floor mapped beneath a window, for its eye height.
 PreparedBundle prepare_bundle(const SlamContext& context, const data::Map& map,
-                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge);
+                              const std::set<data::KeyframeId>& active, data::KeyframeId gauge,
+                              const std::vector<data::PointId>& extra_points = {});
 // `options.stop`, when given, cuts the solve short (see optimize::BaOptions); false when there is
 // nothing to solve or the solver failed.
 bool solve_bundle(const SlamContext& context, PreparedBundle& bundle, const optimize::BaOptions& options);

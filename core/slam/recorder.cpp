@@ -29,7 +29,7 @@ Recorder::Recorder(const camera::CameraSettings& settings, RecorderOptions optio
       aligning_(options.align_observations),
       extractor_(settings.orb, settings.camera),
       init_extractor_(doubled(settings.orb), settings.camera),
-      mapper_(ctx_, map_, aligning_),
+      mapper_(ctx_, map_, aligning_, {.sigma = options.local_eye_height_sigma}),
       loop_closer_(ctx_, map_),
       merger_(ctx_, map_),
       tracker_(

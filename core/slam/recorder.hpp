@@ -87,6 +87,12 @@ struct RecorderOptions {
     // The final adjustment holds each keyframe at one shared height over the floor beneath it, at
     // this sigma (a share of the height; slam/eye_height.hpp says why); 0 = off.
     double final_eye_height_sigma = 0.02;
+    // Each local adjustment while recording holds its keyframes at the height the route had before
+    // it, at this sigma (slam/local_eye_height.hpp says why); 0 = off. Off: at 0.02 (2026-12-25,
+    // sequential) the realistic preset seeds 1-4 gain (mean 0.62 -> 0.52 %; square 2 3.06 -> 0.67)
+    // but U 4 and zigzag 2 lose (0.36 -> 0.60, 2.99 -> 3.59), the clean preset's square 3 goes over
+    // its bar (0.099 -> 0.265 %) and KITTI 07 0.2406 -> 0.2461 m (docs/measurements.md).
+    double local_eye_height_sigma = 0.0;
     // When the recording ends, each tracked frame's pose is solved again against the final map
     // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
     bool refine_frame_poses = true;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 #include "core/optimize/eye_height_cost.hpp"
 #include "core/optimize/se3_params.hpp"
 #include "core/slam/eye_height.hpp"
+#include "core/slam/local_eye_height.hpp"
+#include "core/slam/map_maintenance.hpp"
 #include "tests/support/corridor_map.hpp"
 #include "tests/support/random_pose.hpp"
 #include "tests/support/slam_context_fixture.hpp"
@@ -172,6 +175,142 @@ TEST(EyeHeightAdjustment, HoldsTheScaleWhereReprojectionsLeaveItFree) {
     EXPECT_NEAR(held.scale_of_second_half(), 1.0, 0.01);
     // The height is solved with the map, in its scale.
     EXPECT_NEAR(held.problem.floor->height * held.metres_per_unit(), 1.6, 0.02);
+}
+
+TEST(EyeHeightAdjustment, APriorOnTheHeightHoldsAWindowWhoseFixedKeyframesSeeNoFloor) {
+    // A local adjustment: the first half's keyframes are fixed and have no floor in the window, the
+    // second half (the window) jumped to 0.7. Its own terms only say that its keyframes share one
+    // height, which a jumped window does; the prior on that height (the route's before the window)
+    // is what pulls it back.
+    for (const double prior_sigma : {0.0, 0.01}) {
+        TwoHalves window;
+        for (std::size_t k = 0; k < window.first_of_second_half; ++k)
+            window.problem.cameras[k].fixed = true;
+        window.add_floor_terms();
+        std::erase_if(window.problem.floor->terms,
+                      [&](const optimize::BaHeight& h) { return h.camera < window.first_of_second_half; });
+        window.problem.floor->prior_sigma = prior_sigma;
+        ASSERT_GT(window.problem.floor->terms.size(), 50u);
+        ASSERT_TRUE(optimize::bundle_adjust(TwoHalves::camera(), window.problem, {.iterations = 50}));
+        if (prior_sigma == 0) {
+            EXPECT_NEAR(window.scale_of_second_half(), 0.7, 0.02);
+            EXPECT_NEAR(window.problem.floor->height, 0.7 * 1.6, 0.03);
+        } else {
+            EXPECT_NEAR(window.scale_of_second_half(), 1.0, 0.02);
+            EXPECT_NEAR(window.problem.floor->height, 1.6, 0.03);
+        }
+    }
+}
+
+TEST(LocalEyeHeight, HoldsAWindowAfterAJumpAtTheHeightTheRouteHadBeforeIt) {
+    // The L corridor mapped 0.64 times too small from half way: a local window past the jump, its
+    // neighbours before it fixed, held at the height of the route before the jump.
+    const std::vector<Eigen::Vector2d> path{{0, 0}, {0, 9}, {-9, 9}};
+    const test::Corridor corridor({.path = path,
+                                   .floor_points = 1500,
+                                   .wall_points = 8000,
+                                   .second_half_scale = 0.64,
+                                   .keyframes_see_ahead = true});
+    const data::Map& map = corridor.map();
+    const double half = corridor.length() / 2;
+    std::set<data::KeyframeId> window;
+    for (std::size_t k = 0; k < corridor.keyframes().size(); ++k) {
+        const double s = corridor.arc_length_of(k);
+        if (s > half + 1.5 && s < half + 4.5)
+            window.insert(corridor.keyframes()[k]);
+    }
+    const double before = test::kEyeHeight / test::Corridor::true_scale();  // map units
+    const Eigen::Vector3d up = (test::world_to_map().rotation * Eigen::Vector3d::UnitY()).normalized();
+
+    slam::LocalEyeHeight held({.sigma = 0.02, .prior_sigma = 0.01});
+    held.start(0, {.up = up, .height = before}, corridor.keyframes().size());
+    // The floor beneath the window was mapped from behind it: the window's own keyframes, which
+    // look 2.7-6 m ahead, see none of it.
+    const slam::PreparedBundle alone =
+        slam::prepare_bundle(test::fixture_slam_context(), map, window, corridor.keyframes().front());
+    const std::vector<data::PointId> beneath = held.floor_beneath(map, window, 0);
+    ASSERT_GT(beneath.size(), 3 * window.size());
+    std::size_t new_points = 0, on_floor = 0;
+    for (data::PointId p : beneath) {
+        on_floor += corridor.is_floor(p);  // the rest: the foot of the walls, 1 m to the side
+        new_points += std::find(alone.points.begin(), alone.points.end(), p) == alone.points.end();
+    }
+    EXPECT_GT(on_floor, 0.8 * static_cast<double>(beneath.size()));
+    EXPECT_GT(new_points, beneath.size() / 2);
+    slam::PreparedBundle fresh = slam::prepare_bundle(test::fixture_slam_context(), map, window,
+                                                      corridor.keyframes().front(), beneath);
+    ASSERT_TRUE(held.add_terms(map, fresh, 0));
+    ASSERT_TRUE(fresh.problem.floor.has_value());
+    const optimize::BaFloor& floor = *fresh.problem.floor;
+    EXPECT_DOUBLE_EQ(floor.height, before);
+    EXPECT_DOUBLE_EQ(floor.prior_sigma, 0.01);
+    // Every window keyframe is held, over its own (jumped) floor: found although it lies at 0.64
+    // of the height expected.
+    std::set<std::size_t> cameras_held;
+    for (const optimize::BaHeight& h : floor.terms) {
+        const Eigen::Vector3d centre =
+            fresh.problem.cameras[h.camera].world_to_camera.inverse().translation();
+        if (window.count(fresh.cameras[h.camera]) == 0)
+            continue;
+        cameras_held.insert(h.camera);
+        EXPECT_TRUE(corridor.is_floor(fresh.points[h.point]) ||
+                    std::abs(floor.up.dot(centre - fresh.problem.points[h.point]) / (0.64 * before) - 1) <
+                        0.05);
+    }
+    EXPECT_GE(cameras_held.size(), window.size() - 1);
+    // Solved heights join the running ones: the next window is held at the median of the last five.
+    fresh.problem.floor->height = 0.9 * before;
+    held.solved(0, fresh);
+    held.solved(0, fresh);
+    EXPECT_DOUBLE_EQ(held.height(0), 0.9 * before);
+    fresh.problem.floor->height = 0.8 * before;
+    for (int i = 0; i < 3; ++i)
+        held.solved(0, fresh);
+    EXPECT_DOUBLE_EQ(held.height(0), 0.8 * before);
+}
+
+TEST(LocalEyeHeight, FitsTheSegmentsFloorOnceItHasEnoughKeyframes) {
+    const test::Corridor corridor(
+        {.path = {{0, 0}, {0, 12}}, .floor_points = 1500, .keyframes_see_ahead = true});
+    const data::Map& map = corridor.map();
+    std::set<data::KeyframeId> window(corridor.keyframes().end() - 8, corridor.keyframes().end());
+    slam::LocalEyeHeight few({.min_keyframes = static_cast<int>(corridor.keyframes().size()) + 1});
+    EXPECT_TRUE(few.floor_beneath(corridor.map(), window, 0).empty());
+    slam::PreparedBundle bundle =
+        slam::prepare_bundle(test::fixture_slam_context(), map, window, corridor.keyframes().front());
+    EXPECT_FALSE(few.add_terms(map, bundle, 0));
+    EXPECT_FALSE(bundle.problem.floor.has_value());
+    EXPECT_EQ(few.height(0), 0);
+
+    slam::LocalEyeHeight held;
+    bundle = slam::prepare_bundle(test::fixture_slam_context(), map, window, corridor.keyframes().front(),
+                                  held.floor_beneath(map, window, 0));
+    ASSERT_TRUE(held.add_terms(map, bundle, 0));
+    EXPECT_EQ(held.stats().floor_fits, 1);
+    const Eigen::Vector3d up = (test::world_to_map().rotation * Eigen::Vector3d::UnitY()).normalized();
+    EXPECT_GT(bundle.problem.floor->up.dot(up), std::cos(1.0 * M_PI / 180));
+    EXPECT_NEAR(held.height(0) * test::Corridor::true_scale(), test::kEyeHeight, 0.03 * test::kEyeHeight);
+    // Not fitted again until the segment has grown.
+    slam::PreparedBundle again =
+        slam::prepare_bundle(test::fixture_slam_context(), map, window, corridor.keyframes().front(),
+                             held.floor_beneath(map, window, 0));
+    ASSERT_TRUE(held.add_terms(map, again, 0));
+    EXPECT_EQ(held.stats().floor_fits, 1);
+}
+
+TEST(LocalEyeHeight, HoldsNoFloorBeforeTheSegmentHasWalkedFourEyeHeights) {
+    // 5 m walked is 3.1 eye heights: the floor is not taken yet (a map made standing or turning
+    // on the spot has no path to tell "up" by); 8 m is 5.
+    for (const double length : {5.0, 8.0}) {
+        const test::Corridor corridor(
+            {.path = {{0, 0}, {0, length}}, .floor_points = 1500, .keyframes_see_ahead = true});
+        std::set<data::KeyframeId> window(corridor.keyframes().end() - 8, corridor.keyframes().end());
+        slam::LocalEyeHeight held;
+        const bool has_floor = !held.floor_beneath(corridor.map(), window, 0).empty();
+        EXPECT_EQ(has_floor, length > 6.4) << length << " m";
+        EXPECT_EQ(held.height(0) > 0, length > 6.4) << length << " m";
+        EXPECT_EQ(held.stats().floor_fits, 1);
+    }
 }
 
 TEST(EyeHeightTerms, FollowTheFloorBeneathEachKeyframeThroughAJumpOfTheScale) {

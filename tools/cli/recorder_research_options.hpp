@@ -16,6 +16,7 @@ struct RecorderResearchArgs {
     double final_candidate_sigma = slam::RecorderOptions{}.final_candidate_aligned_sigma;
     double final_candidate_margin = slam::RecorderOptions{}.final_candidate_margin;
     double eye_height_sigma = slam::RecorderOptions{}.final_eye_height_sigma;
+    double local_eye_height_sigma = slam::RecorderOptions{}.local_eye_height_sigma;
 
     // `options` with the knobs set.
     slam::RecorderOptions applied_to(slam::RecorderOptions options) const {
@@ -26,6 +27,7 @@ struct RecorderResearchArgs {
         options.final_candidate_aligned_sigma = final_candidate_sigma;
         options.final_candidate_margin = final_candidate_margin;
         options.final_eye_height_sigma = eye_height_sigma;
+        options.local_eye_height_sigma = local_eye_height_sigma;
         return options;
     }
 };
@@ -60,6 +62,10 @@ inline void add_recorder_research_options(CLI::App* cmd, RecorderResearchArgs& a
            "--eye-height-sigma", a.eye_height_sigma,
            "research: the final adjustment holds each keyframe at one height over the floor beneath "
            "it, at this sigma (a share of the height; default 0.02; 0 = off; see slam/eye_height.hpp)")
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--local-eye-height-sigma", a.local_eye_height_sigma,
+                    "research: each local adjustment while recording holds its keyframes at the height the "
+                    "route had before it, at this sigma (default 0 = off; see slam/local_eye_height.hpp)")
         ->check(CLI::Range(0.0, 1.0));
 }
 
