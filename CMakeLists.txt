@@ -11,6 +11,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Debian's ccache, when installed, makes a rebuild of unchanged sources (a second build tree, the
+# cross build after a native one of the same commit) nearly free. Not required.
+find_program(BLINDNAV_CCACHE ccache)
+if(BLINDNAV_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${BLINDNAV_CCACHE}")
+endif()
+
 set(BLINDNAV_SANITIZE "" CACHE STRING "Sanitizer build: address (ASan+UBSan) or thread (TSan)")
 option(BLINDNAV_BUILD_TESTS "Build the tests" ON)
 option(BLINDNAV_BUILD_BENCH "Build the benchmarks" ON)
@@ -41,6 +48,7 @@ find_package(Threads REQUIRED)
 # looked up tens of thousands of times per tracked frame (data/map.hpp).
 find_package(absl REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of map files (zlib1g-dev, already under OpenCV)
+include(cmake/Ceres.cmake)
 
 include_directories(${CMAKE_SOURCE_DIR})
 

@@ -12,7 +12,16 @@ DEBIAN_PACKAGES := build-essential cmake pkg-config clang-14 libclang-rt-14-dev 
   libpng-dev libjpeg62-turbo-dev zlib1g-dev libssl-dev libabsl-dev libgtest-dev libgmock-dev libbenchmark-dev \
   libasound2-dev libgpiod-dev libhidapi-dev libsystemd-dev libespeak-ng-dev espeak-ng-data
 
-.PHONY: all build deps test demo bench asan tsan format clean
+# The wearable's build (toolchain/README.md): a cross compiler and qemu on this machine, and the
+# target's libraries, Debian's arm64 packages of the same list, in a sysroot.
+CROSS_BUILD ?= build-aarch64
+CROSS_SYSROOT ?= $(CURDIR)/build-aarch64-sysroot
+CROSS_CPU ?= cortex-a72
+CROSS_HOST_PACKAGES := g++-aarch64-linux-gnu qemu-user mmdebstrap
+CROSS_TARGET_PACKAGES := libc6-dev libstdc++-12-dev libblas-dev liblapack-dev \
+  $(filter-out build-essential cmake pkg-config clang-14 libclang-rt-14-dev clang-format,$(DEBIAN_PACKAGES))
+
+.PHONY: all build deps test demo bench asan tsan format clean cross-deps cross cross-test
 
 all: build
 
@@ -24,6 +33,33 @@ deps:
 	if [ "$$(id -u)" != 0 ]; then echo "deps: run 'make deps' as root (or: sudo apt-get install $$missing)"; exit 1; fi; \
 	export DEBIAN_FRONTEND=noninteractive; \
 	apt-get update -q && apt-get install -y -q --no-install-recommends $$missing
+
+cross-deps:
+	@missing=$$(for p in $(CROSS_HOST_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed$$' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "cross-deps: missing: $$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "cross-deps: run 'make cross-deps' as root"; exit 1; fi; \
+	  export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get update -q && apt-get install -y -q --no-install-recommends $$missing; \
+	else echo "cross-deps: all $(words $(CROSS_HOST_PACKAGES)) host packages present"; fi
+	toolchain/make-sysroot.sh $(CROSS_SYSROOT) $(CROSS_TARGET_PACKAGES)
+
+$(CROSS_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(CROSS_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake \
+	    -DBLINDNAV_SYSROOT=$(CROSS_SYSROOT) -DBLINDNAV_CPU=$(CROSS_CPU) -DBLINDNAV_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+
+cross: cross-deps $(CROSS_BUILD)/CMakeCache.txt
+	cmake --build $(CROSS_BUILD) -j $(JOBS)
+
+# The two programs and the unit tests, built for ARM; the tests run under qemu-aarch64
+# (toolchain/README.md says why not the integration tests). CROSS_TEST_EXCLUDE: a ctest -E
+# pattern of tests to leave out (CI leaves out the slowest, see .ci/run).
+CROSS_TEST_EXCLUDE ?=
+cross-test: cross-deps $(CROSS_BUILD)/CMakeCache.txt
+	cmake --build $(CROSS_BUILD) -j $(JOBS) --target blindnavd blindnav unit_tests
+	cd $(CROSS_BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 1800 -L unit \
+	    $(if $(CROSS_TEST_EXCLUDE),-E '$(CROSS_TEST_EXCLUDE)')
 
 $(BUILD)/CMakeCache.txt:
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
@@ -57,4 +93,4 @@ format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf build build-asan build-tsan
+	rm -rf build build-asan build-tsan $(CROSS_BUILD)

@@ -24,9 +24,15 @@ target_link_libraries(blindnav_test_routes PUBLIC blindnav_slam blindnav_sim bli
 # (threaded L came out 0.66-0.68 % beside them, 0.17-0.21 % alone).
 # MAKES_ROUTE_MAPS: the tests matching this filter store the shared route maps (ctest fixture
 # route_maps); ROUTE_MAPS: the program's tests read them, so they run after those.
+# Every unit test program (`cmake --build B --target unit_tests`): what `make cross-test` builds and
+# runs under emulation.
+add_custom_target(unit_tests)
 function(blindnav_test name label)
   cmake_parse_arguments(T "WHOLE;ROUTE_MAPS" "SERIAL;MAKES_ROUTE_MAPS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if(label STREQUAL "unit")
+    add_dependencies(unit_tests ${name})
+  endif()
   target_link_libraries(${name} PRIVATE blindnav_test_support GTest::gtest_main ${T_LIBS})
   set(maps_env ENVIRONMENT "BLINDNAV_ROUTE_MAPS=${BLINDNAV_ROUTE_MAPS_DIR}")
   set(uses)

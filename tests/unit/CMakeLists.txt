@@ -13,7 +13,6 @@ blindnav_test(test_map_file unit SOURCES test_map_file.cpp ../support/map_fixtur
 blindnav_test(test_slam_geometry unit SOURCES test_slam_geometry.cpp LIBS blindnav_solve blindnav_optimize)
 blindnav_test(test_rolling_shutter unit SOURCES test_rolling_shutter.cpp LIBS blindnav_camera blindnav_sim)
 # The reprojection cost is a Ceres cost function: its test evaluates it next to Ceres autodiff.
-find_package(Ceres REQUIRED)
 blindnav_test(test_reprojection_cost unit SOURCES test_reprojection_cost.cpp LIBS blindnav_optimize Ceres::ceres)
 blindnav_test(test_eye_height unit SOURCES test_eye_height.cpp LIBS blindnav_slam blindnav_optimize Ceres::ceres)
 blindnav_test(test_bundle_weights unit SOURCES test_bundle_weights.cpp ../support/map_fixture.cpp LIBS blindnav_slam)
