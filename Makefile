@@ -10,7 +10,8 @@ DEBIAN_PACKAGES := build-essential cmake pkg-config clang-14 libclang-rt-14-dev 
   libopencv-features2d-dev libopencv-calib3d-dev libopencv-dnn-dev \
   libeigen3-dev libceres-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev \
   libpng-dev libjpeg62-turbo-dev zlib1g-dev libssl-dev libabsl-dev libgtest-dev libgmock-dev libbenchmark-dev \
-  libasound2-dev libgpiod-dev libhidapi-dev libsystemd-dev libespeak-ng-dev espeak-ng-data
+  libasound2-dev libgpiod-dev libhidapi-dev libsystemd-dev libespeak-ng-dev espeak-ng-data \
+  file lintian
 
 # The wearable's build (toolchain/README.md): a cross compiler and qemu on this machine, and the
 # target's libraries, Debian's arm64 packages of the same list, in a sysroot.
@@ -19,9 +20,9 @@ CROSS_SYSROOT ?= $(CURDIR)/build-aarch64-sysroot
 CROSS_CPU ?= cortex-a72
 CROSS_HOST_PACKAGES := g++-aarch64-linux-gnu qemu-user mmdebstrap
 CROSS_TARGET_PACKAGES := libc6-dev libstdc++-12-dev libblas-dev liblapack-dev \
-  $(filter-out build-essential cmake pkg-config clang-14 libclang-rt-14-dev clang-format,$(DEBIAN_PACKAGES))
+  $(filter-out build-essential cmake pkg-config clang-14 libclang-rt-14-dev clang-format file lintian,$(DEBIAN_PACKAGES))
 
-.PHONY: all build deps test demo bench asan tsan format clean cross-deps cross cross-test
+.PHONY: all build deps test demo bench asan tsan format clean cross-deps cross cross-test deb
 
 all: build
 
@@ -70,6 +71,12 @@ build: $(BUILD)/CMakeCache.txt
 test: deps
 	$(MAKE) build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+# The Debian package of the native build, in out/ (cmake/Package.cmake).
+deb: deps
+	$(MAKE) build
+	cd $(BUILD) && cpack -G DEB -B $(CURDIR)/out
+	@ls -l out/*.deb
 
 # The main job on a built-in synthetic route: sim -> record -> verify -> navigate (a few minutes).
 demo: deps

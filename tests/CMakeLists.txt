@@ -70,6 +70,11 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+# The Debian package, made from this build and unpacked into a root of its own (test_deb.sh).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME package_deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/test_deb.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(package_deb PROPERTIES LABELS integration)
+endif()
 if(BLINDNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -32,6 +32,36 @@ cv::Mat textured_image(unsigned seed) {
     return img;
 }
 
+TEST(Hamming, CountsTheDifferingBitsOnEveryBuild) {
+    // Descriptor matching's hot loop (std::popcount: POPCNT on x86-64-v2, NEON's CNT on aarch64)
+    // against a bit-by-bit count; run on both builds (make test, make cross-test).
+    auto by_bits = [](const feature::Descriptor& a, const feature::Descriptor& b) {
+        int n = 0;
+        for (std::size_t w = 0; w < a.size(); ++w) {
+            for (int bit = 0; bit < 64; ++bit)
+                n += static_cast<int>(((a[w] ^ b[w]) >> bit) & 1u);
+        }
+        return n;
+    };
+    const feature::Descriptor zero{}, ones{~0ull, ~0ull, ~0ull, ~0ull};
+    EXPECT_EQ(feature::hamming(zero, zero), 0);
+    EXPECT_EQ(feature::hamming(zero, ones), 256);
+    for (std::size_t w = 0; w < 4; ++w) {
+        for (int bit = 0; bit < 64; ++bit) {
+            feature::Descriptor one{};
+            one[w] = 1ull << bit;
+            EXPECT_EQ(feature::hamming(zero, one), 1);
+            EXPECT_EQ(feature::hamming(ones, one), 255);
+        }
+    }
+    std::mt19937_64 rng(3);
+    for (int i = 0; i < 10000; ++i) {
+        const feature::Descriptor a{rng(), rng(), rng(), rng()}, b{rng(), rng(), rng(), rng()};
+        ASSERT_EQ(feature::hamming(a, b), by_bits(a, b));
+        ASSERT_EQ(feature::hamming(a, b), feature::hamming(b, a));
+    }
+}
+
 TEST(OrbExtractor, GivesTheAskedNumberSpreadOverTheImage) {
     feature::OrbExtractor extractor(camera::OrbSettings{}, kCamera);
     feature::Features f;
