@@ -72,10 +72,20 @@ test: deps
 	$(MAKE) build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 900
 
-# The Debian package of the native build, in out/ (cmake/Package.cmake).
-deb: deps
-	$(MAKE) build
+# The Debian package, in out/ (cmake/Package.cmake): of the native build, or with ARCH=arm64 of
+# the cross build (its Depends are the native package's, checked by packaging/cross-depends.sh).
+ARCH ?= $(shell dpkg --print-architecture)
+PACKAGED := blindnavd blindnav blindnav_opencv_media
+deb: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target $(PACKAGED)
 	cd $(BUILD) && cpack -G DEB -B $(CURDIR)/out
+ifeq ($(ARCH),arm64)
+	$(MAKE) cross-deps $(CROSS_BUILD)/CMakeCache.txt
+	cmake --build $(CROSS_BUILD) -j $(JOBS) --target $(PACKAGED)
+	depends=$$(packaging/cross-depends.sh out/blindnav_*_$$(dpkg --print-architecture).deb $(CROSS_BUILD)) && \
+	cd $(CROSS_BUILD) && cpack -G DEB -B $(CURDIR)/out -D CPACK_DEBIAN_PACKAGE_ARCHITECTURE=arm64 \
+	    -D CPACK_DEBIAN_PACKAGE_SHLIBDEPS=OFF -D "CPACK_DEBIAN_PACKAGE_DEPENDS=$$depends"
+endif
 	@ls -l out/*.deb
 
 # The main job on a built-in synthetic route: sim -> record -> verify -> navigate (a few minutes).

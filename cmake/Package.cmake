@@ -32,4 +32,6 @@ execute_process(COMMAND gzip -9nc ${CMAKE_SOURCE_DIR}/packaging/changelog
 install(FILES ${CMAKE_BINARY_DIR}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES packaging/lintian-overrides DESTINATION ${CMAKE_INSTALL_DATADIR}/lintian/overrides RENAME blindnav)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# `make deb` builds only what the package holds; cpack then installs without building everything.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 include(CPack)

@@ -7,7 +7,10 @@
 set -euo pipefail
 sysroot=$1
 shift
-if [ -f "$sysroot/.blindnav-sysroot" ] && [ "$(cat "$sysroot/.blindnav-sysroot")" = "$*" ]; then
+# What the stamp holds: this script's format (raise it when the sysroot it makes changes) and the
+# packages.
+stamp="format 2: $*"
+if [ -f "$sysroot/.blindnav-sysroot" ] && [ "$(cat "$sysroot/.blindnav-sysroot")" = "$stamp" ]; then
     echo "cross-deps: the arm64 sysroot $sysroot is up to date"
     exit 0
 fi
@@ -27,7 +30,13 @@ for name in blas lapack; do
         [ -e "$f" ] && ln -sfn "$name/$(basename "$f")" "$lib/$(basename "$f")"
     done
 done
-echo "$*" > "$tmp/.blindnav-sysroot"
+# Absolute symbolic links (libz.so -> /lib/aarch64-linux-gnu/libz.so.1.2.13) point into this
+# machine, not the sysroot: made relative, or the linker misses them (CMake then took libz.a).
+find "$tmp" -type l -lname '/*' | while read -r link; do
+    target=$(readlink "$link")
+    ln -sfn "$(realpath -m --relative-to="$(dirname "$link")" "$tmp$target")" "$link"
+done
+echo "$stamp" > "$tmp/.blindnav-sysroot"
 rm -rf "$sysroot"
 mv "$tmp" "$sysroot"
 echo "cross-deps: arm64 sysroot ready ($(du -sh "$sysroot" | cut -f1))"
