@@ -1,6 +1,7 @@
 // The tracker's start: a first map from two views of a moving camera (Tracker::initialize), and
 // the frames seen before it localized in it once it exists (backfill, backtrack).
 #include <algorithm>
+#include <numbers>
 
 #include "core/camera/rolling_shutter.hpp"
 #include "core/match/matcher.hpp"
@@ -24,6 +25,8 @@ TrackResult Tracker::initialize(Frame& frame) {
         return r;
     }
     correct_while_initializing(frame);
+    if (init_reference_ && turned_slower_than_reference(frame))
+        retire_reference();  // its frames are kept for backtracking, as after a reset for matches
     if (!init_reference_) {
         retire_reference();
         init_reference_ = frame;
@@ -50,8 +53,12 @@ TrackResult Tracker::initialize(Frame& frame) {
             init_search_centres_[i] = frame.features.undistorted[static_cast<std::size_t>(m12[i])];
     }
     std::string why;
-    const auto tv =
-        solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12, {}, &why);
+    solve::TwoViewOptions two_view;
+    two_view.readout_skew_deg =
+        ctx_.shutter.readout_s() * 180.0 / std::numbers::pi *
+        std::max(init_reference_->angular_velocity.norm(), frame.angular_velocity.norm());
+    const auto tv = solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12,
+                                               two_view, &why);
     if (!tv) {
         r.note = why;
         hold(init_frames_, frame);
@@ -92,6 +99,20 @@ TrackResult Tracker::initialize(Frame& frame) {
     r.keyframe = true;
     r.note = "initialized (" + tv->model + ", " + std::to_string(tv->points.size()) + " points)";
     return r;
+}
+
+// A reference read while the head turned fast carries the rolling shutter's largest error: what its
+// correction got wrong there passes for parallax against any later frame, and the map made from it
+// is bent (realistic straight seed 3, 2026-12-25: a reference read at 86 deg/s in the turn on the
+// spot, a map 29 deg and 10 cm later, the turn's frames 1.4 m off and the route 4 %). Once the turn
+// slows to half its rate, a calmer frame becomes the reference.
+bool Tracker::turned_slower_than_reference(const Frame& frame) const {
+    if (!ctx_.shutter.active())
+        return false;
+    const double reference_rate = init_reference_->angular_velocity.norm();
+    const double skew_deg = reference_rate * ctx_.shutter.readout_s() * 180.0 / std::numbers::pi;
+    return skew_deg > solve::TwoViewOptions{}.min_rotation_residual_deg &&
+           frame.angular_velocity.norm() < 0.5 * reference_rate;
 }
 
 int Tracker::localize_in_first_map(Frame& f, const data::Keyframe& k1, const data::Keyframe& k2,

@@ -200,12 +200,15 @@ std::optional<TwoViewResult> initialize_two_view(const camera::PinholeCamera& ca
         x1.push_back(f1.undistorted[static_cast<std::size_t>(i)]);
         x2.push_back(f2.undistorted[static_cast<std::size_t>(j)]);
     }
-    const double off_rotation_px = rotation_residual_px(cam, x1, x2);
-    const double min_off_rotation_px =
-        options.min_rotation_residual_deg * CV_PI / 180.0 * 0.5 * (cam.fx() + cam.fy());
-    if (off_rotation_px < min_off_rotation_px) {
-        return fail("not enough parallax (the view has only turned: " + std::to_string(off_rotation_px) +
-                    " px off a pure rotation): move, do not only turn");
+    const RotationFit turn = fit_rotation(cam, x1, x2);
+    const double turned_deg = Eigen::AngleAxisd(turn.rotation).angle() * 180.0 / CV_PI;
+    const double min_off_rotation_deg = std::max(options.min_rotation_residual_deg,
+                                                 options.min_skew_residual_share * options.readout_skew_deg);
+    const double min_off_rotation_px = min_off_rotation_deg * CV_PI / 180.0 * 0.5 * (cam.fx() + cam.fy());
+    if (turn.median_residual_px < min_off_rotation_px) {
+        return fail("not enough parallax (the view has only turned, " + std::to_string(turned_deg) +
+                    " deg: " + std::to_string(turn.median_residual_px) + " px off a pure rotation, " +
+                    std::to_string(min_off_rotation_px) + " needed): move, do not only turn");
     }
 
     // The model that explains the matches better by ORB-SLAM's scores (symmetric transfer errors

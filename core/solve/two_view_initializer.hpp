@@ -34,6 +34,17 @@ struct TwoViewOptions {
     // it the translation cannot be told, whichever model fits. A walker standing still shows
     // 0.06-0.09 deg (head sway and matching noise, on four foreign walks).
     double min_rotation_residual_deg = 0.2;
+    // And at least this share of the rolling shutter's skew that was corrected (readout_skew_deg):
+    // the rate the correction used is measured from the frames themselves and is off by a share of
+    // itself, and the skew left over passes for parallax. On the realistic preset's turn on the
+    // spot (seeds 1-6, five routes, 2026-12-25) 20 of the 40 maps made were made from a pure
+    // rotation: at 70-90 deg/s (2.1-2.7 deg of skew over its 30 ms readout) the matches missed a
+    // rotation by 1.8-3.8 px, 8-16 % of the skew, and 8 of the 14 routes so started ended over the
+    // 0.3 % bar (5 of the other 16). 30 % is twice the worst miss seen.
+    double min_skew_residual_share = 0.3;
+    // The skew a rolling shutter's correction took out of the faster-turning of the two frames:
+    // its rotation rate times the readout time, in degrees (0 for a global shutter).
+    double readout_skew_deg = 0;
 };
 
 // The pure rotation that best explains the pairs (camera 2 from camera 1: bearings of image 1 to

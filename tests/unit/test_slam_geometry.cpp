@@ -197,6 +197,28 @@ TEST(TwoView, RefusesATinyStepAndRecoversTheWalkFromIt) {
     EXPECT_LT(rotation_error_deg(r->camera2_from_camera1.linear(), t2.linear()), 0.5);
 }
 
+// A rolling shutter's rows corrected with a rate a share off leave a shear that passes for
+// parallax on a fast turn; a map is made only once the miss outgrows that share of the skew.
+TEST(TwoView, RefusesAFastTurnWhoseShutterSkewWasCorrectedRoughly) {
+    const Eigen::Isometry3d t2 = pose(5, {0, 0, 0});
+    TwoViews v = make_two_views(cloud(600, 13), t2, 0.3, 14);
+    // 90 deg/s over a 30 ms readout skews the rows 2.7 deg; a rate 40 % off leaves a shear of 1.1
+    // deg, 10 px from the middle row to the top or bottom: a median miss of 3-4 px, as the
+    // realistic preset's turn on the spot shows (slam/tracker_start.cpp).
+    const double skew_deg = 2.7, left_px = 0.4 * skew_deg * M_PI / 180 * 525;
+    for (std::size_t i = 0; i < v.f2.size(); ++i)
+        v.f2.undistorted[i].x() += left_px * (v.f2.undistorted[i].y() - 239.5) / 240.0;
+    std::string reason;
+    solve::TwoViewOptions global_shutter;
+    global_shutter.readout_skew_deg = 0;
+    solve::initialize_two_view(kCamera, v.f1, v.f2, v.matches, global_shutter, &reason);
+    EXPECT_EQ(reason.find("only turned"), std::string::npos) << reason;
+    solve::TwoViewOptions rolling;
+    rolling.readout_skew_deg = skew_deg;
+    EXPECT_FALSE(solve::initialize_two_view(kCamera, v.f1, v.f2, v.matches, rolling, &reason).has_value());
+    EXPECT_NE(reason.find("only turned"), std::string::npos) << reason;
+}
+
 TEST(PoseOptimizer, ConvergesFromAPerturbedPoseAndFlagsOutliers) {
     const Eigen::Isometry3d truth = pose(10, {0.5, -0.1, 1.0});
     const auto pts = cloud(400, 9);
