@@ -100,10 +100,10 @@ class Tracker {
     bool has_live_map() const;
     void backfill(TrackResult& result, data::KeyframeId first, data::KeyframeId second,
                   std::uint64_t second_index);
-    // Keeps the initialization's reference and the frames after it among the frames before the
-    // reference (before_reference_), as a new reference replaces it.
     // Whether the initialization's reference was read turning fast and this frame turns far slower.
     bool turned_slower_than_reference(const Frame& frame) const;
+    // Keeps the initialization's reference and the frames after it among the frames before the
+    // reference (before_reference_), as a new reference replaces it.
     void retire_reference();
     // A rolling shutter's frame corrected for the rate of turn since the last frame seen while
     // initializing (no map to track against yet).
