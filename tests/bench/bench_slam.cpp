@@ -1,7 +1,9 @@
 // SLAM speed at 640x480 on one core: ORB extraction (ours, and OpenCV's ORB on the same frames as the
 // baseline measured in the same run) and localization-only tracking per frame in a recorded map.
 // Bars (issues 4 and 5): tracking median <= 13 ms at 2000 features; localization <= 15 ms;
-// threaded recording at least real time.
+// threaded recording at least real time. Issue 31: what correcting a rolling shutter costs a frame
+// (the same walk read by one, tracked with its readout known and ignored, in the same run).
+#include <algorithm>
 #include <chrono>
 
 #include <benchmark/benchmark.h>
@@ -10,6 +12,7 @@
 
 #include "core/feature/image_sharpness.hpp"
 #include "core/place/map_places.hpp"
+#include "core/sim/preset.hpp"
 #include "core/sim/route.hpp"
 #include "core/sim/simulation.hpp"
 #include "core/slam/localizer.hpp"
@@ -142,6 +145,56 @@ void BM_LocalizeFrame(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_LocalizeFrame)->Unit(benchmark::kMillisecond)->Iterations(300);
+
+// The straight walk (seed 3) read by the realistic preset's rolling shutter (30 ms readout) and
+// nothing else of the preset. Arg 1: recorded with the readout known, so each frame is tracked from
+// its rows as read and solved again corrected (slam/readout_correction); arg 0: the readout ignored
+// (as a global shutter). `track_median_ms` is the median tracking time per frame (extraction
+// included, mapping not: sequential mapping runs outside FrameRecord::track_ms).
+struct ShutterFixture {
+    camera::CameraSettings settings;
+    std::vector<cv::Mat> record;
+};
+
+ShutterFixture& shutter_fixture() {
+    static ShutterFixture f = [] {
+        sim::SimPreset preset = sim::sim_preset("realistic");
+        for (const std::string& hardship : sim::hardship_names()) {
+            if (hardship != "rolling_shutter")
+                preset = preset.without(hardship);
+        }
+        sim::SceneSpec spec;
+        spec.route = sim::named_route("straight");
+        spec.seed = 3;
+        sim::Simulation simulation(preset.applied_to(spec), preset.camera,
+                                   sim::load_photos(BLINDNAV_SHARED_DIR "/photos"), preset.effects);
+        ShutterFixture x;
+        x.settings = simulation.camera_settings();
+        for (std::size_t i = 0; i < simulation.frame_count(sim::Pass::record); ++i)
+            x.record.push_back(grey_of(simulation.frame(sim::Pass::record, i).bgr));
+        return x;
+    }();
+    return f;
+}
+
+void BM_RollingShutterTracking(benchmark::State& state) {
+    auto& f = shutter_fixture();
+    camera::CameraSettings settings = f.settings;
+    if (state.range(0) == 0)
+        settings.readout_s = 0;
+    for (auto _ : state) {
+        slam::Recorder rec(settings, {.sequential = true});
+        for (std::size_t i = 0; i < f.record.size(); ++i)
+            rec.process(f.record[i], Timestamp::from_seconds(static_cast<double>(i) / 30.0));
+        std::vector<double> ms;
+        for (const slam::FrameRecord& r : rec.frames())
+            ms.push_back(r.track_ms);
+        std::nth_element(ms.begin(), ms.begin() + static_cast<long>(ms.size() / 2), ms.end());
+        state.counters["track_median_ms"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
+        benchmark::DoNotOptimize(rec.map().point_count());
+    }
+}
+BENCHMARK(BM_RollingShutterTracking)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -7,7 +7,7 @@ for exe in "$build"/tests/bench/bench_*; do
   [ -x "$exe" ] || continue
   echo "== $(basename "$exe")" >&2
   "$exe" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_format=json \
-    | python3 -c 'import json,sys; d=json.load(sys.stdin); print(json.dumps({"program": sys.argv[1], "results": [{k: b[k] for k in ("name","real_time","cpu_time","time_unit","realtime") if k in b} for b in d["benchmarks"] if b.get("aggregate_name") == "median"]}))' "$(basename "$exe")"
+    | python3 -c 'import json,sys; d=json.load(sys.stdin); print(json.dumps({"program": sys.argv[1], "results": [{k: b[k] for k in ("name","real_time","cpu_time","time_unit","realtime","track_median_ms") if k in b} for b in d["benchmarks"] if b.get("aggregate_name") == "median"]}))' "$(basename "$exe")"
 done
 # Recording the 800-frame route, as fast as it goes and at the camera's rate (memory, pace).
 echo "== bench_record" >&2
