@@ -371,7 +371,7 @@ void Daemon::start_mode(const std::string& mode) {
     }
     if (mode == "record") {
         const std::string name = store_.next_free_name();
-        session_ = make_record_session(camera_, store_, name, config_.guidance);
+        session_ = make_record_session(camera_, store_, name, config_.guidance, replay_fast_.load());
         mode_ = mode;
         announce(say("mode", "Recording " + spoken_name(name) + ". Walk slowly."));
         return;  // a recording is never resumed after a restart: not persisted

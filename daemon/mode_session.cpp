@@ -51,12 +51,12 @@ namespace {
 class RecordSession final : public ModeSession {
   public:
     RecordSession(const camera::CameraSettings& camera, MapStore& store, std::string name,
-                  const GuidanceConfig& guidance)
+                  const GuidanceConfig& guidance, bool paced_by_mapping)
         : camera_(camera),
           store_(store),
           name_(std::move(name)),
           guidance_(guidance),
-          recorder_(camera, {.sequential = false}) {}
+          recorder_(camera, {.sequential = false, .paced_by_mapping = paced_by_mapping}) {}
 
     const char* mode() const override { return "record"; }
 
@@ -304,8 +304,9 @@ class NavigateSession final : public ModeSession {
 }  // namespace
 
 std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& camera, MapStore& store,
-                                                 std::string name, const GuidanceConfig& guidance) {
-    return std::make_unique<RecordSession>(camera, store, std::move(name), guidance);
+                                                 std::string name, const GuidanceConfig& guidance,
+                                                 bool paced_by_mapping) {
+    return std::make_unique<RecordSession>(camera, store, std::move(name), guidance, paced_by_mapping);
 }
 
 std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,

@@ -51,9 +51,12 @@ class ModeSession {
     std::size_t frames_ = 0;
 };
 
-// Record: builds a map of the helper's walk; saved into the store when the mode ends.
+// Record: builds a map of the helper's walk; saved into the store when the mode ends. With
+// `paced_by_mapping` (a replay with no clock of its own), tracking waits for mapping
+// (slam::RecorderOptions::paced_by_mapping) so that the map does not depend on the machine's load.
 std::unique_ptr<ModeSession> make_record_session(const camera::CameraSettings& camera, MapStore& store,
-                                                 std::string name, const GuidanceConfig& guidance);
+                                                 std::string name, const GuidanceConfig& guidance,
+                                                 bool paced_by_mapping);
 // Verify and navigate: localize in a stored map (throws blindnav::Error for a bad map).
 // Verify also judges the map's floor and scale with the configured eye height.
 std::unique_ptr<ModeSession> make_verify_session(const camera::CameraSettings& camera, const MapStore& store,

@@ -62,6 +62,8 @@ bool Recorder::accepts_keyframe() const {
         return true;
     if (queued() > 0)
         return false;
+    if (options_.paced_by_mapping)  // the source waits as long as it takes
+        return !busy_.load() || mapper_.adjusting();
     // Taking it costs tracking about as long as mapping last held the map.
     return !busy_.load() || (mapper_.adjusting() && slack_.has_slack(mapper_.last_locked_ms() / 1000));
 }
@@ -69,6 +71,12 @@ bool Recorder::accepts_keyframe() const {
 std::size_t Recorder::queued() const {
     std::lock_guard lock(queue_mutex_);
     return queue_.size();
+}
+
+void Recorder::wait_for_mapping_to_take_up() const {
+    // No lock is held here: mapping may pause tracking (a loop closure, a merge) meanwhile.
+    while (queued() > 0 || (busy_.load() && !mapper_.adjusting()))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
 }
 
 void Recorder::on_keyframe(data::KeyframeId id) {
@@ -270,6 +278,8 @@ void Recorder::refine_frame_poses() {
 }
 
 const FrameRecord& Recorder::process(const cv::Mat& grey, Timestamp stamp) {
+    if (options_.paced_by_mapping && !options_.sequential)
+        wait_for_mapping_to_take_up();
     const auto start = std::chrono::steady_clock::now();
     slack_.started(start, stamp);
     Frame frame;

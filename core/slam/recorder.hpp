@@ -96,6 +96,15 @@ struct RecorderOptions {
     // When the recording ends, each tracked frame's pose is solved again against the final map
     // (frame_refinement.hpp) instead of riding on its reference keyframe as tracked.
     bool refine_frame_poses = true;
+    // The frames come from a source without a clock (a replay handed over as fast as it is taken):
+    // before each frame, tracking waits until mapping has taken up the last keyframe (its points
+    // triangulated and fused; its local adjustment may still run), and a keyframe is taken whenever
+    // mapping is idle or adjusting, as if the source always left the time (FrameSlack). Without it
+    // such a replay outruns mapping by as much as the machine's load takes from mapping: the
+    // daemon's replay of the clean L route seed 3 lost tracking at its corner in 2 of 7 runs (a gap
+    // in the map), where the CLI's own replay, with one thread less beside it, kept it in 6 of 6.
+    // Threaded only; a camera (and --real-time) leaves it off.
+    bool paced_by_mapping = false;
     // Lost for good, the recording goes on in a new map segment, joined to the earlier ones when
     // their places are seen again (TrackerOptions::new_segment_after_frames, MapMerger).
     bool new_segments = true;
@@ -184,6 +193,7 @@ class Recorder {
     void mapping_loop();
     void map_keyframe(data::KeyframeId id);  // local mapping, then loop closing
     std::size_t queued() const;
+    void wait_for_mapping_to_take_up() const;  // paced_by_mapping, before a frame
     bool accepts_keyframe() const;             // whether mapping can take a keyframe now
     void refine_frame_poses();                 // finish(), with the map lock held
     void merge_segments(data::KeyframeId id);  // mapping, after the keyframe is mapped

@@ -201,6 +201,10 @@ TEST_F(DaemonEndToEnd, RecordVerifyNavigateWithButtons) {
         const auto after_record = announced(read_events(events_path));
         EXPECT_TRUE(any_contains(after_record, "Recording route 1"));
         EXPECT_TRUE(any_contains(after_record, "route 1 saved"));
+        // A replay without a clock paces tracking by mapping: the clean walk is never lost, however
+        // loaded the machine (unpaced, 2 of 7 runs lost the corner and saved a map with a gap).
+        EXPECT_FALSE(any_contains(after_record, "Tracking lost"));
+        EXPECT_FALSE(any_contains(after_record, "gap"));
         // Said at once when the recording stops, before the map's adjustment and saving.
         const auto saving = std::find(after_record.begin(), after_record.end(), "Saving the map.");
         const auto saved = std::find_if(after_record.begin(), after_record.end(), [](const std::string& s) {
