@@ -32,6 +32,8 @@ const std::vector<std::string> kModeCycle{"idle", "navigate", "verify", "record"
 // The prompts every walk needs, synthesized at start so that the first cues are not late.
 const std::vector<std::string> kWarmPrompts{"Finding position. Wait.",
                                             "Position lost. Stop and wait.",
+                                            "Still lost. Turn slowly left",
+                                            "Still lost. Turn slowly right",
                                             "Position found",
                                             "Off route, go left",
                                             "Off route, go right",

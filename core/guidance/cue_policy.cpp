@@ -163,6 +163,18 @@ std::optional<Cue> CuePolicy::choose(double t, std::optional<Cue> c) {
     return c;
 }
 
+int CuePolicy::route_side(const Guidance& g) const {
+    auto side = [](double angle_deg) { return angle_deg > 0 ? 1 : -1; };
+    if (g.turn_ahead && g.turn_ahead->distance_m < options_.search_corner_m)
+        return side(g.turn_ahead->angle_deg);
+    if (announced_turn_s_ >= 0 && g.route_s >= announced_turn_s_ &&
+        g.route_s < announced_turn_s_ + options_.search_corner_m)
+        return side(announced_turn_angle_);
+    if (std::abs(g.heading_error_deg) >= options_.search_heading_deg)
+        return side(g.heading_error_deg);
+    return 0;
+}
+
 std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidance& g,
                                      const std::optional<ObstacleWarning>& obstacle) {
     // Candidates in order of urgency; the first one that is due wins this frame.
@@ -204,11 +216,22 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     if (!trusted) {
         // Said at once when the position is lost, then reminded; low confidence counts as lost for
         // guidance (nothing is guessed), but is only announced after the first trusted fix.
-        if ((!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) ||
-            (announced_lost_ && due(CueKind::lost, t))) {
+        // The reminder of a position lost after a fix asks for a slow turn toward the route.
+        if (!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) {
             offer(make(CueKind::lost, t,
                        ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost",
                        "long"));
+        } else if (announced_lost_ && due(CueKind::lost, t)) {
+            if (ever_trusted_ && search_side_ != 0) {
+                const bool right = search_side_ > 0;
+                offer(make(CueKind::lost, t,
+                           std::string("Still lost. Turn slowly ") + (right ? "right" : "left"), "lost",
+                           right ? "right_long" : "left_long"));
+            } else {
+                offer(make(CueKind::lost, t,
+                           ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.",
+                           "lost", "long"));
+            }
         }
     } else {
         if (announced_lost_)
@@ -216,6 +239,8 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
         ever_trusted_ = true;
     }
     last_quality_ = quality;
+    if (trusted && g.valid)
+        search_side_ = route_side(g);
 
     if (trusted && g.valid) {
         if (g.off_route && (!off_route_ || due(CueKind::off_route, t))) {

@@ -75,6 +75,13 @@ struct CuePolicyOptions {
     // at GuideOptions::arrive_m at the latest): the time to say it and to stop. Said at 0.75 m,
     // walkers stopped 1.1-1.4 m past the end in closed-loop trials.
     double arrive_lead_s = 2.0;
+    // Lost for longer than repeat_interval_s, the reminder asks the user to turn slowly on the
+    // spot toward where the route went from the last place known (its corner, when one was this
+    // near ahead or just behind, or the route's side when the heading was this far off it): the
+    // camera then sweeps views the map has. Standing still, a closed-loop walker lost facing a
+    // wall after a late turn stayed lost until it gave up (U seed 3: 2 of 4 walkers, 2026-12-24).
+    double search_corner_m = 3.0;
+    double search_heading_deg = 20.0;
 };
 
 class CuePolicy {
@@ -88,6 +95,8 @@ class CuePolicy {
 
   private:
     std::optional<Cue> choose(double t, std::optional<Cue> candidate);
+    // The side (-1 left, +1 right, 0 none) the route goes on to from a trusted frame's place.
+    int route_side(const Guidance& g) const;
     bool due(CueKind kind, double t) const;
 
     CuePolicyOptions options_;
@@ -105,6 +114,7 @@ class CuePolicy {
     double announced_turn_s_ = -1;                    // the turn announced ahead (its place along the route)
     double announced_turn_angle_ = 0;                 // and its angle (> 0 right)
     double corner_said_s_ = -1;                       // the corner whose turn was said at it
+    int search_side_ = 0;                             // route_side() of the last trusted frame
     std::optional<ObstacleWarning> warned_;           // the obstacle last warned of
     std::deque<std::pair<double, double>> progress_;  // (t, route_s) of the last second, trusted frames
 };

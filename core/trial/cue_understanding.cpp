@@ -115,7 +115,8 @@ Instruction understand(const guidance::Cue& cue) {
         return in;
     }
     // A gap of the route ("Guidance pauses") is walked on with help, or straight on: no action.
-    if (words.find("wait") != std::string::npos || words.find("stop") != std::string::npos) {
+    if (words.find("wait") != std::string::npos || words.find("stop") != std::string::npos ||
+        words.find("lost") != std::string::npos) {
         in.action = Instruction::Action::stop;
         in.turn_slowly = words.find("turn slowly") != std::string::npos;
         in.side = side;

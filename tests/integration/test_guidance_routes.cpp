@@ -368,6 +368,45 @@ TEST(CuePolicy, ATurnIsAnnouncedAheadThenSaid) {
         EXPECT_EQ(said[i].second.find("In "), std::string::npos) << "announced twice";
 }
 
+// Lost for a while, the user is asked to turn slowly on the spot toward where the route went from
+// the last place known (near a corner: the corner's side), so that the camera sweeps views the map
+// has; lost walking straight along the route, the reminder stays "stop and wait". The first cue
+// is always "stop".
+TEST(CuePolicy, StillLostNearACornerTheReminderAsksForASlowTurnTowardIt) {
+    auto lost_cues = [](const guidance::Route& route, double last_z) {
+        guidance::Guide guide(route, guidance::GroundFrame::world_y_up());
+        guidance::CuePolicy cues;
+        double t = 0;
+        for (double z = 0; z <= last_z; z += 0.03, t += 1 / 30.0) {
+            Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+            pose.linear() = geometry::look_rotation(Eigen::Vector3d(0, 0, 1));
+            pose.translation() = Eigen::Vector3d(0, 1.6, z);
+            cues.update(t, guidance::PoseQuality::trusted, guide.update(pose, guidance::PoseQuality::trusted),
+                        std::nullopt);
+        }
+        std::vector<guidance::Cue> said;
+        for (int i = 0; i < 12 * 30; ++i, t += 1 / 30.0) {
+            if (auto c = cues.update(t, guidance::PoseQuality::lost, guidance::Guidance{}, std::nullopt))
+                said.push_back(*c);
+        }
+        return said;
+    };
+    const auto at_corner =
+        lost_cues(guidance::Route({{0, 0}, {0, 6}, {-5, 6}}, {.smoothing_half_window = 0}), 4.5);
+    ASSERT_GE(at_corner.size(), 2u);
+    EXPECT_EQ(at_corner[0].text, "Position lost. Stop and wait.");
+    for (std::size_t i = 1; i < at_corner.size(); ++i) {
+        EXPECT_EQ(at_corner[i].kind, guidance::CueKind::lost);
+        EXPECT_EQ(at_corner[i].text, "Still lost. Turn slowly right");  // the corner turns right
+        EXPECT_GT(at_corner[i].pan, 0);
+        EXPECT_GE(at_corner[i].t - at_corner[i - 1].t, 4.0);  // not faster than the repeat interval
+    }
+    const auto straight = lost_cues(guidance::Route({{0, 0}, {0, 20}}), 4.5);
+    ASSERT_GE(straight.size(), 2u);
+    for (const guidance::Cue& c : straight)
+        EXPECT_EQ(c.text, "Position lost. Stop and wait.");
+}
+
 }  // namespace
 }  // namespace blindnav
 

@@ -75,6 +75,11 @@ TEST(CueUnderstanding, TheOtherPhrasesOfThePolicy) {
     EXPECT_EQ(understand(cue("Position lost. Stop and wait.")).action, A::stop);
     EXPECT_FALSE(understand(cue("Position lost. Stop and wait.")).turn_slowly);
     EXPECT_TRUE(understand(cue("Position lost. Stop and turn slowly.")).turn_slowly);
+    const Instruction search = understand(cue("Still lost. Turn slowly right", 1));
+    EXPECT_EQ(search.action, A::stop);
+    EXPECT_TRUE(search.turn_slowly);
+    EXPECT_EQ(search.side, 1);
+    EXPECT_EQ(understand(cue("Still lost. Turn slowly left", -1)).side, -1);
     EXPECT_EQ(understand(cue("Finding position. Wait.")).action, A::stop);
     EXPECT_EQ(understand(cue("Position found")).action, A::resume);
     EXPECT_EQ(understand(cue("Next part of the route found")).action, A::resume);
