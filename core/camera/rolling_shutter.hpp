@@ -8,6 +8,8 @@
 // gyroscope measures it), so a ray d read at `row_time` seconds after the middle row points along
 // exp(angular_velocity * row_time) d in the middle row's camera frame.
 
+#include <numbers>
+
 #include <Eigen/Geometry>
 
 #include "core/camera/pinhole_camera.hpp"
@@ -24,6 +26,9 @@ class RollingShutter {
     // When the sensor row at `row` (a pixel row of the image as read, distorted) was read,
     // relative to the middle row: negative above it.
     double row_time(double row) const { return active() ? (row / height_ - 0.5) * readout_s_ : 0.0; }
+    // How far the head turns, in degrees, while the rows are read at `rate_rad_s`: the skew of
+    // the image between its first and last rows (0 for a global shutter).
+    double skew_deg(double rate_rad_s) const { return rate_rad_s * readout_s_ * 180.0 / std::numbers::pi; }
 
   private:
     double readout_s_ = 0;

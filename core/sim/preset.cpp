@@ -1,5 +1,7 @@
 #include "core/sim/preset.hpp"
 
+#include <algorithm>
+
 #include "core/common/error.hpp"
 
 namespace blindnav::sim {
@@ -39,6 +41,20 @@ SimPreset SimPreset::without(const std::string& hardship) const {
         p.effects.passer_by_s = clean.effects.passer_by_s;
     else
         throw Error("unknown hardship '" + hardship + "' of the simulation preset");
+    return p;
+}
+
+SimPreset SimPreset::with_only(const std::vector<std::string>& hardships) const {
+    for (const std::string& h : hardships) {
+        const auto names = hardship_names();
+        if (std::find(names.begin(), names.end(), h) == names.end())
+            throw Error("unknown hardship '" + h + "' of the simulation preset");
+    }
+    SimPreset p = *this;
+    for (const std::string& h : hardship_names()) {
+        if (std::find(hardships.begin(), hardships.end(), h) == hardships.end())
+            p = p.without(h);
+    }
     return p;
 }
 

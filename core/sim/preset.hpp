@@ -31,6 +31,8 @@ struct SimPreset {
     // The same preset with one hardship as the clean preset has it, to measure what each costs:
     // one of hardship_names(). Throws blindnav::Error for an unknown name.
     SimPreset without(const std::string& hardship) const;
+    // The same preset with only these hardships (every other one as the clean preset has it).
+    SimPreset with_only(const std::vector<std::string>& hardships) const;
 };
 
 std::vector<std::string> preset_names();

@@ -1,7 +1,6 @@
 // The tracker's start: a first map from two views of a moving camera (Tracker::initialize), and
 // the frames seen before it localized in it once it exists (backfill, backtrack).
 #include <algorithm>
-#include <numbers>
 
 #include "core/camera/rolling_shutter.hpp"
 #include "core/match/matcher.hpp"
@@ -54,9 +53,8 @@ TrackResult Tracker::initialize(Frame& frame) {
     }
     std::string why;
     solve::TwoViewOptions two_view;
-    two_view.readout_skew_deg =
-        ctx_.shutter.readout_s() * 180.0 / std::numbers::pi *
-        std::max(init_reference_->angular_velocity.norm(), frame.angular_velocity.norm());
+    two_view.readout_skew_deg = ctx_.shutter.skew_deg(
+        std::max(init_reference_->angular_velocity.norm(), frame.angular_velocity.norm()));
     const auto tv = solve::initialize_two_view(ctx_.camera, init_reference_->features, frame.features, m12,
                                                two_view, &why);
     if (!tv) {
@@ -110,8 +108,7 @@ bool Tracker::turned_slower_than_reference(const Frame& frame) const {
     if (!ctx_.shutter.active())
         return false;
     const double reference_rate = init_reference_->angular_velocity.norm();
-    const double skew_deg = reference_rate * ctx_.shutter.readout_s() * 180.0 / std::numbers::pi;
-    return skew_deg > solve::TwoViewOptions{}.min_rotation_residual_deg &&
+    return ctx_.shutter.skew_deg(reference_rate) > solve::TwoViewOptions{}.min_rotation_residual_deg &&
            frame.angular_velocity.norm() < 0.5 * reference_rate;
 }
 

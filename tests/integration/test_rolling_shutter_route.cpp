@@ -19,11 +19,7 @@ namespace blindnav {
 namespace {
 
 TEST(RollingShutterRoute, ATurningWalkIsMappedAsWithAGlobalShutter) {
-    sim::SimPreset preset = sim::sim_preset("realistic");
-    for (const std::string& hardship : sim::hardship_names()) {
-        if (hardship != "rolling_shutter")
-            preset = preset.without(hardship);
-    }
+    const sim::SimPreset preset = sim::sim_preset("realistic").with_only({"rolling_shutter"});
     sim::SceneSpec spec;
     spec.route = sim::named_route("U");
     spec.seed = 3;

@@ -4,7 +4,6 @@
 // clean camera: its rolling shutter is measured apart (docs/measurements.md), it still bends maps.
 // Before the pure-rotation test fitted its rotation robustly (solve::rotation_residual_px), a map
 // was made at frame 15 of this turn and the route began with a gap (2.9 % ATE over both parts).
-#include <algorithm>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -35,11 +34,7 @@ struct StartMeasure {
 
 // Records the L route, seed 1, under the realistic preset with only the named hardships.
 StartMeasure record_start(const std::vector<std::string>& hardships) {
-    sim::SimPreset preset = sim::sim_preset("realistic");
-    for (const std::string& hardship : sim::hardship_names()) {
-        if (std::find(hardships.begin(), hardships.end(), hardship) == hardships.end())
-            preset = preset.without(hardship);
-    }
+    const sim::SimPreset preset = sim::sim_preset("realistic").with_only(hardships);
     sim::SceneSpec spec;
     spec.route = sim::named_route("L");
     spec.seed = 1;

@@ -218,6 +218,13 @@ TEST(SimPreset, RealisticTurnsOnEveryHardshipAndCleanNone) {
     EXPECT_EQ(global_shutter.look_around.every_s, real.look_around.every_s);
     EXPECT_EQ(real.without("start_turn").without("glances").start_turn_deg, 0);
     EXPECT_THROW(real.without("rain"), Error);
+    // Only one hardship kept: the shutter's readout, and nothing else of the realistic preset.
+    const SimPreset shutter_only = real.with_only({"rolling_shutter"});
+    EXPECT_EQ(shutter_only.effects.rolling_shutter_s, real.effects.rolling_shutter_s);
+    EXPECT_EQ(shutter_only.camera.distortion.k1, sim_preset("clean").camera.distortion.k1);
+    EXPECT_EQ(shutter_only.start_turn_deg, 0);
+    EXPECT_EQ(shutter_only.effects.hand_over_lens_s, 0);
+    EXPECT_THROW(real.with_only({"rain"}), Error);
 }
 
 }  // namespace
