@@ -6,15 +6,27 @@ starts the daemon in navigate mode (as after a reboot) and replays the user's wa
 the detector at 5 Hz when the shared models are present. Reports, as medians of the runs:
 start-up to the first cue and to the first guidance cue, capture-to-processed and capture-to-cue
 latency (p99), dropped frames, processed fps, detector rate, peak resident memory.
-usage: bench_daemon.py BUILD_DIR [RUNS]
+With --emulated CROSS_BUILD SYSROOT the daemon is the aarch64 build's, run under qemu-aarch64 (the
+route and its map still come from BUILD_DIR's native tools): its peak resident memory (qemu's own
+JIT and code cache included) cross-checks the ARM build's allocations; it does not keep up with
+30 fps under emulation, so its pace and latencies say nothing about the device.
+usage: bench_daemon.py BUILD_DIR [RUNS] [--emulated CROSS_BUILD SYSROOT]
 """
-import json, os, socket, statistics, subprocess, sys, time
+import argparse, json, os, socket, statistics, subprocess, sys, time
 
-build = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else "build")
-runs = int(sys.argv[2]) if len(sys.argv) > 2 else 3
+parser = argparse.ArgumentParser()
+parser.add_argument("build", nargs="?", default="build")
+parser.add_argument("runs", nargs="?", type=int, default=3)
+parser.add_argument("--emulated", nargs=2, metavar=("CROSS_BUILD", "SYSROOT"))
+args = parser.parse_args()
+build = os.path.abspath(args.build)
+runs = args.runs
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 exe = os.path.join(build, "tools/cli/blindnav")
-daemon = os.path.join(build, "daemon/blindnavd")
+daemon_command = [os.path.join(build, "daemon/blindnavd")]
+if args.emulated:
+    cross, sysroot = (os.path.abspath(a) for a in args.emulated)
+    daemon_command = ["qemu-aarch64", "-L", sysroot, os.path.join(cross, "daemon/blindnavd")]
 work = os.path.join(build, "bench-daemon")
 os.makedirs(work, exist_ok=True)
 
@@ -90,7 +102,7 @@ for run in range(runs):
         json.dump({"map": "route-1", "mode": "navigate", "reverse": False}, f)
     logf = open(os.path.join(work, "daemon-%d.log" % run), "w")
     t0 = time.monotonic()
-    p = subprocess.Popen([daemon, "--config", config], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    p = subprocess.Popen(daemon_command + ["--config", config], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                          bufsize=1)
     first_cue = first_guidance = None
     # Start-up: until the daemon says it navigates (map loaded, localizer ready).
@@ -138,7 +150,8 @@ for run in range(runs):
     log("run", run + 1, json.dumps(r))
     results.append(r)
 
-summary = {"program": "bench_daemon", "map_frames": frames_recorded,
+summary = {"program": "bench_daemon" + (" (aarch64 under qemu)" if args.emulated else ""),
+           "map_frames": frames_recorded,
            "map_bytes": os.path.getsize(store + "/route-1.map"), "runs": runs}
 for k in results[0]:
     vals = [r[k] for r in results if isinstance(r[k], (int, float)) and r[k] is not None]
