@@ -109,4 +109,17 @@ if command -v lintian > /dev/null; then
 else
     echo "lintian not installed: its check skipped (make deps installs it)"
 fi
+# What the device stores with it: the closure of its Depends, as apt would install it.
+if ls /var/lib/apt/lists/*_Packages* > /dev/null 2>&1; then
+    closure=$("$(dirname "$0")/../../packaging/closure-size.sh" "$deb") || fail "closure-size.sh failed"
+    python3 - "$closure" <<'PY' || fail "closure-size.sh: $closure"
+import json, sys
+c = json.loads(sys.argv[1])
+# OpenCV, Ceres, ALSA, espeak-ng and systemd with what they need: tens of packages, more than ours.
+assert c["closure_packages"] >= 20 and c["closure_mb"] > c["own_mb"] > 1, c
+PY
+    echo "dependency closure: $closure"
+else
+    echo "no apt package lists on this machine: the dependency closure's size is not checked"
+fi
 echo "package $(basename "$deb"): $(echo "$expected" | wc -l) files, $(stat -c %s "$deb") bytes, installed size $(sed -n 's/^Installed-Size: //p' "$control") KiB; all checks passed"
