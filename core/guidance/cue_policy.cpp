@@ -181,6 +181,7 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     std::optional<Cue> pick;
     std::optional<double> turn_ahead_picked;  // the turn whose "In N metres" cue is this frame's pick
     std::optional<double> corner_picked;      // the announced corner whose turn is this frame's pick
+    bool search_picked = false;               // the pick asks the lost user to turn slowly
     auto offer = [&](std::optional<Cue> c) {
         if (!pick && c)
             pick = std::move(c);
@@ -216,22 +217,25 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
     if (!trusted) {
         // Said at once when the position is lost, then reminded; low confidence counts as lost for
         // guidance (nothing is guessed), but is only announced after the first trusted fix.
-        // The reminder of a position lost after a fix asks for a slow turn toward the route.
+        // The reminder of a position lost after a fix asks for a slow turn toward the route, the
+        // first one as soon as the user has stopped.
+        const bool searching = ever_trusted_ && search_side_ != 0;
+        const double since_lost_cue = t - last_time_[static_cast<int>(CueKind::lost)];
         if (!announced_lost_ && (ever_trusted_ || quality == PoseQuality::lost)) {
             offer(make(CueKind::lost, t,
                        ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost",
                        "long"));
+        } else if (announced_lost_ && searching &&
+                   (due(CueKind::lost, t) || (!search_said_ && since_lost_cue >= options_.search_after_s))) {
+            const bool right = search_side_ > 0;
+            if (!pick)
+                search_picked = true;
+            offer(make(CueKind::lost, t, std::string("Still lost. Turn slowly ") + (right ? "right" : "left"),
+                       "lost", right ? "right_long" : "left_long"));
         } else if (announced_lost_ && due(CueKind::lost, t)) {
-            if (ever_trusted_ && search_side_ != 0) {
-                const bool right = search_side_ > 0;
-                offer(make(CueKind::lost, t,
-                           std::string("Still lost. Turn slowly ") + (right ? "right" : "left"), "lost",
-                           right ? "right_long" : "left_long"));
-            } else {
-                offer(make(CueKind::lost, t,
-                           ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.",
-                           "lost", "long"));
-            }
+            offer(make(CueKind::lost, t,
+                       ever_trusted_ ? "Position lost. Stop and wait." : "Finding position. Wait.", "lost",
+                       "long"));
         }
     } else {
         if (announced_lost_)
@@ -338,8 +342,11 @@ std::optional<Cue> CuePolicy::update(double t, PoseQuality quality, const Guidan
             warned_ = obstacle;
         if (played->kind == CueKind::lost)
             announced_lost_ = true;
+        if (search_picked)
+            search_said_ = true;
         if (played->kind == CueKind::relocalized) {
             announced_lost_ = false;
+            search_said_ = false;
             announced_gap_ = false;
         }
         if (played->kind == CueKind::off_route)

@@ -82,6 +82,10 @@ struct CuePolicyOptions {
     // wall after a late turn stayed lost until it gave up (U seed 3: 2 of 4 walkers, 2026-12-24).
     double search_corner_m = 3.0;
     double search_heading_deg = 20.0;
+    // That reminder comes this long after the last lost cue rather than the repeat interval: the
+    // walker has stopped by then (it reacts in 0.5-1.5 s), and gives up after 10 s lost, so at 4 s
+    // it had 5 s left to turn at 15 deg/s (square and zigzag seed 3: one walker each gave up).
+    double search_after_s = 2.0;
 };
 
 class CuePolicy {
@@ -115,6 +119,7 @@ class CuePolicy {
     double announced_turn_angle_ = 0;                 // and its angle (> 0 right)
     double corner_said_s_ = -1;                       // the corner whose turn was said at it
     int search_side_ = 0;                             // route_side() of the last trusted frame
+    bool search_said_ = false;                        // "turn slowly" said since the position was lost
     std::optional<ObstacleWarning> warned_;           // the obstacle last warned of
     std::deque<std::pair<double, double>> progress_;  // (t, route_s) of the last second, trusted frames
 };

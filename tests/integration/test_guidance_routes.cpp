@@ -399,7 +399,8 @@ TEST(CuePolicy, StillLostNearACornerTheReminderAsksForASlowTurnTowardIt) {
         EXPECT_EQ(at_corner[i].kind, guidance::CueKind::lost);
         EXPECT_EQ(at_corner[i].text, "Still lost. Turn slowly right");  // the corner turns right
         EXPECT_GT(at_corner[i].pan, 0);
-        EXPECT_GE(at_corner[i].t - at_corner[i - 1].t, 4.0);  // not faster than the repeat interval
+        // The first reminder once the user has stopped, the next ones at the repeat interval.
+        EXPECT_NEAR(at_corner[i].t - at_corner[i - 1].t, i == 1 ? 2.0 : 4.0, 0.05);
     }
     const auto straight = lost_cues(guidance::Route({{0, 0}, {0, 20}}), 4.5);
     ASSERT_GE(straight.size(), 2u);
